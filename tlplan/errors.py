@@ -1,0 +1,58 @@
+"""Error classes.  Every user mistake raises a :class:`TlplanError`; the CLI
+prints its message (no traceback) and exits with its ``exit_code``."""
+
+from __future__ import annotations
+
+
+class TlplanError(Exception):
+    """Base class of every error caused by the user's input (exit status 2)."""
+
+    exit_code = 2
+
+
+class FormulaError(TlplanError):
+    """A formula that cannot be used; the message shows a caret under the column.
+
+    Parameters
+    ----------
+    message : str
+        What is wrong.
+    text : str
+        The whole formula as the user wrote it.
+    column : int
+        0-based column of the offending token or subformula.
+    """
+
+    def __init__(self, message: str, text: str, column: int):
+        self.reason = message
+        self.text = text
+        self.column = column
+        super().__init__(f"{message}\n  {text}\n  {' ' * column}^")
+
+
+class FormulaSyntaxError(FormulaError):
+    """The formula does not parse."""
+
+
+class NotCoSafeError(FormulaError):
+    """The formula parses but is not syntactically co-safe."""
+
+
+class AutomatonError(TlplanError):
+    """A malformed automaton file (HOA) or an automaton tlplan cannot use."""
+
+
+class RelaxationError(TlplanError):
+    """A malformed relaxation rule or WFSE."""
+
+
+class ProblemError(TlplanError):
+    """A problem file that fails validation (file, line, key path in the message)."""
+
+
+class EnvironmentLoadError(TlplanError):
+    """A map or graph file that is missing, corrupt or unusable."""
+
+
+class SolutionError(TlplanError):
+    """A solution file that cannot be read (for ``tlplan verify``)."""
