@@ -47,7 +47,17 @@ class RelaxationError(TlplanError):
 
 
 class ProblemError(TlplanError):
-    """A problem file that fails validation (file, line, key path in the message)."""
+    """A problem file that fails validation.
+
+    Raised by loaders with ``path``, the key path inside the problem (e.g.
+    ``("environment", "labels", "bread_s", 0)``); ``tlplan.problem`` adds the
+    file and line, giving ``problem.yaml:14: relaxations[1].cost: expected ...``.
+    """
+
+    def __init__(self, message: str, path: tuple = ()):
+        self.reason = message
+        self.path = tuple(path)
+        super().__init__(message)
 
 
 class EnvironmentLoadError(TlplanError):
