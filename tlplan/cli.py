@@ -1,0 +1,111 @@
+"""The ``tlplan`` command line: thin click commands over the library.
+
+JSON goes to stdout, human summaries to stderr.  Exit status: 0 solved (or
+verified), 1 a plan that fails ``verify``, 2 bad input, 3 infeasible, 4 a limit
+was reached, 130 interrupted.
+"""
+
+from __future__ import annotations
+
+import functools
+import sys
+from pathlib import Path
+
+import click
+
+from tlplan.errors import TlplanError
+
+EXIT_OK, EXIT_INVALID, EXIT_INPUT, EXIT_INFEASIBLE, EXIT_LIMIT, EXIT_INTERRUPT = 0, 1, 2, 3, 4, 130
+
+HEURISTICS = ("admissible", "zero", "paper")
+ENGINES = ("kernel", "reference", "explicit")
+
+
+def user_errors(command):
+    """Turn user mistakes into a message and exit 2, and Ctrl-C into exit 130 — never a traceback."""
+
+    @functools.wraps(command)
+    def wrapper(*args, **kwargs):
+        try:
+            return command(*args, **kwargs)
+        except TlplanError as err:
+            click.echo(f"error: {err}", err=True)
+            sys.exit(err.exit_code)
+        except KeyboardInterrupt:
+            click.echo("interrupted", err=True)
+            sys.exit(EXIT_INTERRUPT)
+
+    return wrapper
+
+
+def cache_option(command):
+    return click.option(
+        "--cache-dir",
+        type=click.Path(file_okay=False, path_type=Path),
+        default=None,
+        help="Where converted graphs are cached (default $XDG_CACHE_HOME/tlplan or ~/.cache/tlplan).",
+    )(command)
+
+
+def search_options(command):
+    """Options shared by every command that runs a search."""
+    options = [
+        click.option("--heuristic", type=click.Choice(HEURISTICS), default=None,
+                     help="admissible (optimal, default), zero (Dijkstra, optimal) or paper (gamma*d_min, fast, not optimal)."),
+        click.option("--engine", type=click.Choice(ENGINES), default="kernel", show_default=True,
+                     help="kernel (compiled), reference (the paper's Alg. 1 in Python) or explicit (networkx product)."),
+        click.option("--gamma", type=click.FloatRange(min=0), default=None,
+                     help="Scale of the paper heuristic (default: the problem's gamma:, else 10)."),
+        click.option("--lambda", "lam", type=click.FloatRange(min=0), default=None,
+                     help="Weight of the relaxation penalty in J = travel + lambda*penalty (default: the problem's lambda:, else 1)."),
+        click.option("--time-limit", type=click.FloatRange(min=0), default=None, help="Stop after S seconds of search."),
+        click.option("--max-expanded", type=click.IntRange(min=0), default=None, help="Stop after N expansions."),
+        click.option("--memory-limit", type=click.FloatRange(min=1), default=None, help="Stop before the process exceeds MB of memory."),
+        cache_option,
+    ]
+    for option in reversed(options):
+        command = option(command)
+    return command
+
+
+@click.group(context_settings={"help_option_names": ["-h", "--help"]})
+@click.version_option(package_name="tlplan")
+def main():
+    """Temporal-logic path planning with user preferences on relaxed task satisfaction."""
+
+
+@main.command()
+@click.argument("problem_file", type=click.Path(dir_okay=False, path_type=Path))
+@search_options
+@click.option("-o", "--output", type=click.Path(dir_okay=False, path_type=Path), default=None,
+              help="Write the JSON here (atomically) instead of stdout.")
+@click.option("--geojson", type=click.Path(dir_okay=False, path_type=Path), default=None,
+              help="Also write the trajectory and labelled nodes as GeoJSON (OSM/GraphML problems).")
+@click.option("-q", "--quiet", is_flag=True, help="No summary or warnings on stderr.")
+@user_errors
+def solve(problem_file, heuristic, engine, gamma, lam, time_limit, max_expanded, memory_limit,
+          cache_dir, output, geojson, quiet):
+    """Solve PROBLEM_FILE and print the plan as JSON."""
+    from tlplan.commands import solve_command
+
+    code = solve_command(
+        problem_file, heuristic=heuristic, engine=engine, gamma=gamma, lam=lam,
+        time_limit=time_limit, max_expanded=max_expanded, memory_limit=memory_limit,
+        cache_dir=cache_dir, output=output, geojson=geojson, quiet=quiet,
+    )
+    sys.exit(code)
+
+
+@main.command()
+@click.argument("formula")
+@click.option("--relax", "rules", multiple=True, metavar="RULE",
+              help="A relaxation rule: a->b:5 (substitution), a->~:12 (deletion), ~->b:3 (insertion).")
+@click.option("--format", "fmt", type=click.Choice(["text", "json", "dot", "hoa"]), default="text", show_default=True)
+@click.option("--backend", type=click.Choice(["native", "spot"]), default="native", show_default=True,
+              help="Translate with tlplan's own translator or with Spot (when `import spot` works).")
+@user_errors
+def automaton(formula, rules, fmt, backend):
+    """Print the DFA of FORMULA, or the relaxed specification automaton when rules are given."""
+    from tlplan.report.automaton import automaton_command_output
+
+    click.echo(automaton_command_output(formula, list(rules), fmt, backend), nl=False)

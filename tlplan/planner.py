@@ -1,0 +1,98 @@
+"""The pipeline: a validated problem -> environment and automata -> search task.
+
+This is the one place where the layers meet; ``cli.py`` and ``bench`` call it.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from tlplan.env import load_environment
+from tlplan.env.ts import TransitionSystem
+from tlplan.errors import ProblemError
+from tlplan.logic.dfa import DFA
+from tlplan.problem import Problem
+from tlplan.relax.product import RelaxedAutomaton, relaxed_product
+from tlplan.relax.wfse import WFSE
+from tlplan.search import Limits, solve
+from tlplan.search.task import ProductTask, SearchResult
+
+
+@dataclass
+class Planning:
+    """Everything built for one problem, kept for reporting and verification."""
+
+    problem: Problem
+    ts: TransitionSystem
+    dfa: DFA
+    wfse: WFSE
+    pa: RelaxedAutomaton
+    task: ProductTask
+    load_s: float
+    automaton_s: float
+    timings: dict = field(default_factory=dict)
+
+
+def build_automata(problem: Problem) -> tuple[DFA, WFSE, RelaxedAutomaton]:
+    """Translate the problem's formula (or read its HOA file) and relax it."""
+    from tlplan.logic.hoa import dfa_from_hoa
+    from tlplan.logic.translate import translate
+
+    with problem.located(("formula",)):
+        if problem.hoa_path is not None:
+            dfa = dfa_from_hoa(Path(problem.hoa_path).read_text())
+        else:
+            dfa = translate(problem.formula)
+    with problem.located(("relaxations",)):
+        wfse = wfse_of(problem.relaxations)
+        pa = relaxed_product(dfa, wfse)
+    return dfa, wfse, pa
+
+
+def wfse_of(relaxations) -> WFSE:
+    """The WFSE of a problem's ``relaxations:`` value (rule list or explicit WFSE)."""
+    from tlplan.relax.wfse import Rule
+
+    if isinstance(relaxations, dict):
+        return WFSE.from_spec(relaxations["wfse"])
+    rules = [Rule.from_dict(r) for r in relaxations or []]
+    return WFSE.from_rules(rules)
+
+
+def build(problem: Problem, cache_dir: Path | None = None) -> Planning:
+    """Load the environment, build the automata and the product task."""
+    t0 = time.perf_counter()
+    with problem.located(("environment",)):
+        ts = load_environment(problem.environment, problem.base_dir, cache_dir)
+    t1 = time.perf_counter()
+    dfa, wfse, pa = build_automata(problem)
+    node_letter, letters = ts.node_letters(pa.props)
+    tables = pa.letter_tables(letters)
+    t2 = time.perf_counter()
+    task = ProductTask(ts=ts, tables=tables, node_letter=node_letter, lam=problem.lam)
+    return Planning(problem, ts, dfa, wfse, pa, task, load_s=t1 - t0, automaton_s=t2 - t1)
+
+
+def run_search(
+    planning: Planning,
+    heuristic: str,
+    engine: str,
+    gamma: float | None,
+    limits: Limits | None = None,
+) -> SearchResult:
+    """Search the product of a built problem with one engine and heuristic."""
+    if heuristic == "paper" and gamma is None:
+        gamma = planning.problem.gamma
+    try:
+        return solve(
+            planning.task,
+            heuristic=heuristic,
+            engine=engine,
+            gamma=gamma,
+            d_min=planning.pa.d_min(),
+            limits=limits,
+        )
+    except ValueError as err:  # an engine refusing an option combination
+        raise ProblemError(str(err)) from err

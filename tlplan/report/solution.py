@@ -1,0 +1,140 @@
+"""A search result as the JSON document ``tlplan solve`` prints.
+
+The layout (keys in this order) is documented in ``docs/output.md``; everything
+but the fields listed in :data:`TIMING_FIELDS` is byte-identical run after run.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from typing import Any
+
+import numpy as np
+
+from tlplan.env.ts import TransitionSystem
+from tlplan.search.task import SearchResult
+
+#: ``stats`` fields that measure time (and memory) and so differ between runs.
+TIMING_FIELDS = ("runtime_s", "precompute_s", "load_s", "automaton_s", "peak_rss_mb")
+
+
+def json_key(key: Any) -> Any:
+    """An environment node key as JSON: tuples become lists, numpy ints plain ints."""
+    if isinstance(key, tuple):
+        return [json_key(k) for k in key]
+    if isinstance(key, np.integer):
+        return int(key)
+    return key
+
+
+def json_pos(ts: TransitionSystem, i: int) -> list:
+    row = ts.pos[i]
+    return [int(v) if ts.kind == "grid" else float(v) for v in row]
+
+
+def arc_length(ts: TransitionSystem, x: int, y: int) -> float:
+    """Length of the arc ``x -> y`` (0 for waiting); ``inf`` if there is none."""
+    if x == y:
+        return 0.0
+    heads, lengths = ts.neighbours(x)
+    hit = np.flatnonzero(heads == y)
+    return float(lengths[hit].min()) if len(hit) else math.inf
+
+
+def sorted_letter(props) -> list[str]:
+    return sorted(props)
+
+
+def describe_path(planning, result: SearchResult) -> dict:
+    """Trajectory, relaxations used, words and the cost split of a found path."""
+    ts, pa = planning.ts, planning.pa
+    trajectory: list[int] = []
+    relaxations, spec_word, robot_word = [], [], []
+    travel = penalty = 0.0
+    for step in result.path:
+        edge = pa.edges[step.edge]
+        if not step.epsilon:
+            if trajectory:
+                travel += arc_length(ts, trajectory[-1], step.node)
+            trajectory.append(step.node)
+            robot_letter = ts.label_of(step.node)
+            robot_word.append(sorted_letter(robot_letter))
+        else:
+            robot_letter = frozenset()
+        spec_word.append(sorted_letter(pa.spec_letter(step.edge, robot_letter)))
+        penalty += edge.weight
+        if edge.rule is not None:
+            relaxations.append(
+                {
+                    "step": len(trajectory) - 1,
+                    "node": json_key(ts.keys[step.node]),
+                    "rule": edge.rule,
+                    "cost": float(edge.weight),
+                }
+            )
+    lam = planning.task.lam
+    return {
+        "cost": {"total": travel + lam * penalty, "travel": travel, "penalty": penalty},
+        "trajectory": [{"node": json_key(ts.keys[i]), "pos": json_pos(ts, i)} for i in trajectory],
+        "relaxations": relaxations,
+        "spec_word": spec_word,
+        "robot_word": robot_word,
+    }
+
+
+def solution_document(planning, result: SearchResult, heuristic: str, engine: str,
+                      gamma: float | None, peak_rss_mb: float | None = None) -> dict:
+    """The whole JSON document of one ``tlplan solve`` run."""
+    status = _status(result)
+    doc: dict[str, Any] = {
+        "problem": planning.problem.name,
+        "status": status,
+        "heuristic": heuristic,
+        "engine": engine,
+        "gamma": gamma,
+        "lambda": planning.task.lam,
+    }
+    if result.status == "limit":
+        doc["limit"] = result.limit
+    if result.status == "found":
+        doc.update(describe_path(planning, result))
+    else:
+        doc.update({"cost": None, "trajectory": [], "relaxations": [], "spec_word": [], "robot_word": []})
+    doc["stats"] = _stats(planning, result, peak_rss_mb)
+    return doc
+
+
+def _status(result: SearchResult) -> str:
+    if result.status == "found":
+        return "optimal" if result.extra.get("optimal") else "feasible"
+    return result.status
+
+
+def _stats(planning, result: SearchResult, peak_rss_mb: float | None) -> dict:
+    ts, pa = planning.ts, planning.pa
+    stats = {
+        "expanded": int(result.expanded),
+        "pushed": int(result.pushed),
+        "runtime_s": round(result.runtime_s, 6),
+        "precompute_s": round(result.precompute_s, 6),
+        "load_s": round(planning.load_s, 6),
+        "automaton_s": round(planning.automaton_s, 6),
+        "automaton": {
+            "dfa_states": planning.dfa.n_states,
+            "pa_states": pa.n_states,
+            "pa_edges": len(pa.edges),
+        },
+        "solution_space": {
+            "nodes": ts.n_nodes * pa.n_states,
+            "edges": (ts.n_arcs + ts.n_nodes) * len(pa.edges),
+        },
+    }
+    if peak_rss_mb is not None:
+        stats["peak_rss_mb"] = round(peak_rss_mb, 1)
+    return stats
+
+
+def dumps(doc: dict) -> str:
+    """Serialise a document deterministically (fixed key order, no NaN)."""
+    return json.dumps(doc, indent=2, allow_nan=False) + "\n"
