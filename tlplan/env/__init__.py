@@ -1,0 +1,77 @@
+"""Environments: grids, OpenStreetMap extracts, GraphML and DIMACS graphs.
+
+Every loader returns a :class:`~tlplan.env.ts.TransitionSystem`;
+:func:`load_environment` reads the ``environment:`` mapping of a problem file.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any, Callable
+
+from tlplan.env.cache import GraphCache
+from tlplan.env.dimacs import load_dimacs
+from tlplan.env.grid import load_grid
+from tlplan.env.labels import LabelWarning, NodeResolver, random_labels, resolve_labels, resolve_start
+from tlplan.env.spec import require_mapping
+from tlplan.env.ts import TransitionSystem
+from tlplan.errors import ProblemError
+
+__all__ = ["LabelWarning", "TransitionSystem", "load_environment"]
+
+KINDS = ("grid", "osm", "graphml", "dimacs")
+_PATH = ("environment",)
+
+
+def load_environment(spec: dict, base_dir: Path, cache_dir: Path | None = None) -> TransitionSystem:
+    """Build the labelled transition system of a problem's ``environment:`` mapping.
+
+    Parameters
+    ----------
+    spec : dict
+        Exactly one of ``grid``, ``osm``, ``graphml``, ``dimacs``; ``labels``,
+        optional ``random_labels`` and ``start`` (see ``docs/environments.md``).
+    base_dir : Path
+        Relative file names are relative to it (the problem file's folder).
+    cache_dir : Path, optional
+        Where converted graphs are cached; default ``$XDG_CACHE_HOME/tlplan``.
+
+    Returns
+    -------
+    TransitionSystem
+        With ``labels`` and ``start`` set.
+
+    Raises
+    ------
+    ProblemError
+        A semantic mistake in ``spec``; ``.path`` is its key path.
+    EnvironmentLoadError
+        A missing, corrupt or unusable map file.
+    """
+    spec = require_mapping(spec, _PATH)
+    kinds = [k for k in KINDS if k in spec]
+    if len(kinds) != 1:
+        found = ", ".join(kinds) or "none"
+        raise ProblemError(f"give exactly one of {', '.join(KINDS)} (found: {found})", path=_PATH)
+    kind = kinds[0]
+    cache = GraphCache(cache_dir)
+    options = require_mapping(spec[kind], _PATH + (kind,))
+    ts = _loaders()[kind](options, Path(base_dir), cache, _PATH + (kind,))
+    resolver = NodeResolver(ts, _feature_readers().get(kind), cache)
+    ts.start = resolve_start(resolver, spec.get("start"), _PATH + ("start",))
+    labels = resolve_labels(resolver, spec.get("labels"), _PATH + ("labels",))
+    if spec.get("random_labels") is not None:
+        labels = random_labels(ts, spec["random_labels"], labels, _PATH + ("random_labels",))
+    ts.labels = labels
+    return ts
+
+
+def _loaders() -> dict[str, Callable[..., TransitionSystem]]:
+    return {
+        "grid": lambda options, base_dir, cache, path: load_grid(options, path),
+        "dimacs": load_dimacs,
+    }
+
+
+def _feature_readers() -> dict[str, Any]:
+    return {}

@@ -1,0 +1,219 @@
+"""Labels and the start node: from the ``labels:``, ``random_labels:`` and ``start:`` keys.
+
+A node reference is a cell ``[row, col]`` on grids, a node id on graphs, or
+``{point: [lat, lon]}`` (the nearest node) on maps; a label entry may also be
+a tag query ``{tags: {amenity: fuel}}``: the features of the map's source file
+that match, each snapped to its nearest node.
+"""
+
+from __future__ import annotations
+
+import warnings
+from typing import Any, Callable
+
+import numpy as np
+from scipy.spatial import cKDTree
+
+from tlplan.env.cache import GraphCache
+from tlplan.env.grid import check_cell
+from tlplan.env.spec import require_int, require_mapping, require_pair
+from tlplan.env.tags import TagQuery, check_query
+from tlplan.env.ts import TransitionSystem
+from tlplan.errors import ProblemError
+
+#: ``reader(source_file, queries) -> one (k, 2) array of feature positions per query``.
+FeatureReader = Callable[[str, list[TagQuery]], list[np.ndarray]]
+
+
+class LabelWarning(UserWarning):
+    """A label that ends up on no node (e.g. a tag query that matches nothing)."""
+
+
+class NodeResolver:
+    """Turns node references of a problem into node indices of ``ts``.
+
+    Parameters
+    ----------
+    ts : TransitionSystem
+    feature_reader : FeatureReader, optional
+        How to find tagged features in ``ts.meta["source"]``; maps without one
+        refuse tag queries.
+    cache : GraphCache, optional
+        Where matched feature positions are cached.
+    """
+
+    def __init__(self, ts: TransitionSystem, feature_reader: FeatureReader | None = None, cache: GraphCache | None = None):
+        self.ts = ts
+        self.feature_reader = feature_reader
+        self.cache = cache
+        self._tree: cKDTree | None = None
+
+    def node(self, value: Any, path: tuple) -> int:
+        """The index of one node reference (a cell, an id or ``{point: ...}``)."""
+        if isinstance(value, dict):
+            if set(value) != {"point"}:
+                raise ProblemError(f"expected a node or {{point: [lat, lon]}}, got {value!r}", path=path)
+            return int(self.nearest(np.array([self._point(value["point"], path + ("point",))]), path)[0])
+        if self.ts.kind == "grid":
+            return self._cell(value, path)
+        return self._node_id(value, path)
+
+    def nodes(self, value: Any, path: tuple) -> np.ndarray:
+        """The indices of one label entry: a node reference or ``{tags: ...}``."""
+        if isinstance(value, dict) and "tags" in value:
+            if set(value) != {"tags"}:
+                raise ProblemError(f"a tag entry has only the key 'tags', got {sorted(value)}", path=path)
+            return self.tagged([check_query(value["tags"], path + ("tags",))], path)[0]
+        return np.array([self.node(value, path)], dtype=np.int64)
+
+    def tagged(self, queries: list[TagQuery], path: tuple) -> list[np.ndarray]:
+        """For each tag query, the nodes nearest to its matching features."""
+        source = self.ts.meta.get("source")
+        if self.feature_reader is None or source is None:
+            raise ProblemError(f"tag queries need an OSM or GraphML map, not a {self.ts.kind} environment", path=path)
+        points = [self._cached_features(source, query) for query in queries]
+        missing = [i for i, p in enumerate(points) if p is None]
+        if missing:
+            found = self.feature_reader(source, [queries[i] for i in missing])
+            for i, pts in zip(missing, found):
+                points[i] = pts
+                self._store_features(source, queries[i], pts)
+        return [self.nearest(pts, path) if len(pts) else np.zeros(0, dtype=np.int64) for pts in points]
+
+    def nearest(self, points: np.ndarray, path: tuple) -> np.ndarray:
+        """Index of the node nearest to each ``[lat, lon]`` (or ``[y, x]``) point."""
+        if self.ts.kind == "grid":
+            raise ProblemError("point: is for maps; on a grid give a cell [row, col]", path=path)
+        if self._tree is None:
+            self._tree = cKDTree(self._embed(self.ts.pos))
+        _, idx = self._tree.query(self._embed(points))
+        return np.asarray(idx, dtype=np.int64)
+
+    def _embed(self, pos: np.ndarray) -> np.ndarray:
+        # Nearest on the sphere = nearest chord between unit vectors; planar maps stay planar.
+        if self.ts.meta.get("crs") != "EPSG:4326":
+            return pos
+        lat, lon = np.radians(pos[:, 0]), np.radians(pos[:, 1])
+        return np.column_stack([np.cos(lat) * np.cos(lon), np.cos(lat) * np.sin(lon), np.sin(lat)])
+
+    def _point(self, value: Any, path: tuple) -> list[float]:
+        ok = isinstance(value, (list, tuple)) and len(value) == 2
+        ok = ok and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in value)
+        if not ok:
+            raise ProblemError(f"expected a point [lat, lon], got {value!r}", path=path)
+        if self.ts.meta.get("crs") == "EPSG:4326" and not (-90 <= value[0] <= 90 and -180 <= value[1] <= 180):
+            raise ProblemError(f"point {list(value)} is not a [lat, lon] in degrees", path=path)
+        return [float(value[0]), float(value[1])]
+
+    def _cell(self, value: Any, path: tuple) -> int:
+        cell = check_cell(value, tuple(self.ts.meta["shape"]), path)
+        try:
+            return self.ts.index_of(cell)
+        except KeyError:
+            raise ProblemError(f"cell [{cell[0]}, {cell[1]}] is an obstacle", path=path) from None
+
+    def _node_id(self, value: Any, path: tuple) -> int:
+        if isinstance(value, bool) or not isinstance(value, (int, str)):
+            raise ProblemError(f"expected a node id, got {value!r}", path=path)
+        # YAML may hand over 123 for a graph whose ids are strings, or "123" for int ids.
+        candidates = [value, str(value)] if isinstance(value, int) else [value]
+        if isinstance(value, str) and value.lstrip("-").isdigit():
+            candidates.append(int(value))
+        for key in candidates:
+            try:
+                return self.ts.index_of(key)
+            except KeyError:
+                continue
+        hint = " (use {point: [lat, lon]} to snap to the nearest node)" if self.ts.kind in ("osm", "graphml") else ""
+        raise ProblemError(f"node {value!r} is not in the graph{hint}", path=path)
+
+    def _feature_key(self, source: str, query: TagQuery) -> str:
+        return self.cache.key("features", [source], query=query, crs=self.ts.meta.get("crs"))
+
+    def _cached_features(self, source: str, query: TagQuery) -> np.ndarray | None:
+        if self.cache is None:
+            return None
+        entry = self.cache.load(self._feature_key(source, query))
+        return None if entry is None or "points" not in entry else entry["points"]
+
+    def _store_features(self, source: str, query: TagQuery, points: np.ndarray) -> None:
+        if self.cache is not None:
+            self.cache.store(self._feature_key(source, query), {"points": np.asarray(points, dtype=np.float64)})
+
+
+def resolve_start(resolver: NodeResolver, value: Any, path: tuple) -> int:
+    """The start node index; ``start:`` is required."""
+    if value is None:
+        raise ProblemError("a start node is required (start: ...)", path=path[:-1])
+    return resolver.node(value, path)
+
+
+def resolve_labels(resolver: NodeResolver, spec: Any, path: tuple) -> dict[str, np.ndarray]:
+    """The ``labels:`` mapping as proposition -> sorted node indices.
+
+    All tag queries are resolved together, so a map file is read at most once.
+    """
+    spec = require_mapping(spec, path)
+    parts: dict[str, list[np.ndarray]] = {prop: [] for prop in spec}
+    queries: list[tuple[str, tuple, TagQuery]] = []
+    for prop, entries in spec.items():
+        entries = entries if isinstance(entries, list) else [entries]
+        for i, entry in enumerate(entries):
+            where = path + (prop, i)
+            if isinstance(entry, dict) and set(entry) == {"tags"}:
+                queries.append((prop, where, check_query(entry["tags"], where + ("tags",))))
+            else:
+                parts[prop].append(resolver.nodes(entry, where))
+    if queries:
+        found = resolver.tagged([q for _, _, q in queries], path)
+        for (prop, where, query), nodes in zip(queries, found):
+            if len(nodes) == 0:
+                warnings.warn(f"{'.'.join(map(str, where))}: no feature matches tags {query}", LabelWarning, stacklevel=2)
+            parts[prop].append(nodes)
+    return {prop: _sorted_nodes(chunks) for prop, chunks in parts.items()}
+
+
+def random_labels(ts: TransitionSystem, spec: Any, labels: dict[str, np.ndarray], path: tuple) -> dict[str, np.ndarray]:
+    """Add the labels of ``random_labels: {seed, counts, exclude_start}``.
+
+    Each proposition (in sorted order) gets a count (an int, or drawn
+    uniformly from an inclusive ``[min, max]``) of distinct nodes drawn
+    uniformly from the free nodes: those carrying no label yet and, unless
+    ``exclude_start: false``, not the start.  Deterministic from ``seed``.
+    """
+    spec = require_mapping(spec, path)
+    seed = require_int(spec.get("seed", 0), path + ("seed",), minimum=0)
+    counts = require_mapping(spec.get("counts"), path + ("counts",))
+    exclude_start = spec.get("exclude_start", True)
+    rng = np.random.default_rng(seed)
+    taken = np.zeros(ts.n_nodes, dtype=bool)
+    for nodes in labels.values():
+        taken[nodes] = True
+    if exclude_start is not False:
+        taken[ts.start] = True
+    result = dict(labels)
+    for prop in sorted(counts):
+        count = _draw_count(rng, counts[prop], path + ("counts", prop))
+        free = np.flatnonzero(~taken)
+        if count > len(free):
+            raise ProblemError(f"cannot place {count} '{prop}' labels: only {len(free)} free nodes left", path=path + ("counts", prop))
+        chosen = rng.choice(free, size=count, replace=False)
+        taken[chosen] = True
+        result[prop] = _sorted_nodes([result.get(prop, np.zeros(0, dtype=np.int64)), chosen])
+    return result
+
+
+def _draw_count(rng: np.random.Generator, value: Any, path: tuple) -> int:
+    if isinstance(value, list):
+        low, high = require_pair(value, path, what="range [min, max]")
+        if not 0 <= low <= high:
+            raise ProblemError(f"a count range [min, max] needs 0 <= min <= max, got {value}", path=path)
+        return int(rng.integers(low, high + 1))
+    return require_int(value, path, minimum=0)
+
+
+def _sorted_nodes(chunks: list[np.ndarray]) -> np.ndarray:
+    if not chunks:
+        return np.zeros(0, dtype=np.int32)
+    return np.unique(np.concatenate(chunks)).astype(np.int32)
+

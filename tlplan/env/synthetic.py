@@ -1,0 +1,98 @@
+"""A synthetic road network of a requested size, to stand in for the paper's NYC graph.
+
+The paper's largest benchmark is the DIMACS New York City graph (264,346
+nodes there, 378,040 / 1,131,664 in the challenge's other release); it is
+not redistributable here, so ``tlplan bench`` generates a street-like graph
+with exactly the same node and arc counts.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from scipy.sparse import coo_matrix
+from scipy.sparse.csgraph import minimum_spanning_tree
+
+from tlplan.env.ts import TransitionSystem, csr_from_arcs
+
+#: Block length of the lattice, in metres.
+SPACING = 100.0
+#: Fraction of the arcs beyond the spanning tree that are one-way streets.
+ONE_WAY_SHARE = 0.1
+
+
+def road_network(n_nodes: int = 378_040, n_arcs: int = 1_131_664, seed: int = 0) -> TransitionSystem:
+    """A strongly connected, jittered-lattice street graph with exactly ``n_nodes`` and ``n_arcs``.
+
+    Nodes fill a near-square lattice row by row (the last row may be partial),
+    each moved by up to 30% of the block length (coordinates in whole metres).  A random spanning tree of
+    the lattice streets is two-way (so the graph is strongly connected); the
+    remaining arc budget goes to further lattice streets, about 90% two-way
+    and 10% one-way with a random direction.  Arc lengths are the Euclidean
+    distances between the endpoints, rounded to whole metres (at least 1), as
+    in the DIMACS files.
+
+    Parameters
+    ----------
+    n_nodes, n_arcs : int
+        Exact sizes; ``2 (n_nodes - 1) <= n_arcs`` and the lattice must have
+        enough streets (about ``4 n_nodes`` arcs at most).
+    seed : int
+        The result is a function of ``(n_nodes, n_arcs, seed)``.
+
+    Returns
+    -------
+    TransitionSystem
+        ``kind="dimacs"``; keys ``1 .. n_nodes``, ``pos`` ``(x, y)`` in metres.
+    """
+    if n_nodes < 2:
+        raise ValueError("a road network needs at least 2 nodes")
+    rng = np.random.default_rng(seed)
+    cols = math.ceil(math.sqrt(n_nodes))
+    ends = _lattice_streets(n_nodes, cols)
+    tree = _spanning_tree(n_nodes, ends, rng)
+    extra_budget = n_arcs - 2 * (n_nodes - 1)
+    others = np.flatnonzero(~tree)
+    n_one_way = round(extra_budget * ONE_WAY_SHARE)
+    n_one_way += (extra_budget - n_one_way) % 2  # the two-way streets take an even number of arcs
+    n_two_way = (extra_budget - n_one_way) // 2
+    if extra_budget < 0 or n_one_way + n_two_way > len(others):
+        raise ValueError(f"{n_arcs} arcs is impossible for {n_nodes} nodes (between {2 * (n_nodes - 1)} and about {4 * n_nodes})")
+    chosen = rng.permutation(others)[: n_one_way + n_two_way]
+    one_way, two_way = chosen[:n_one_way], np.concatenate([np.flatnonzero(tree), chosen[n_one_way:]])
+    flip = rng.random(n_one_way) < 0.5
+    one_way_ends = np.where(flip[:, None], ends[one_way][:, ::-1], ends[one_way])
+    tails = np.concatenate([ends[two_way, 0], ends[two_way, 1], one_way_ends[:, 0]])
+    heads = np.concatenate([ends[two_way, 1], ends[two_way, 0], one_way_ends[:, 1]])
+    pos = _jittered_positions(n_nodes, cols, rng)
+    lengths = np.maximum(1.0, np.round(np.linalg.norm(pos[tails] - pos[heads], axis=1)))
+    indptr, indices, weights = csr_from_arcs(n_nodes, tails, heads, lengths)
+    meta = {"crs": "synthetic", "generator": {"n_nodes": n_nodes, "n_arcs": n_arcs, "seed": seed}}
+    return TransitionSystem(indptr, indices, weights, keys=list(range(1, n_nodes + 1)), pos=pos, kind="dimacs", meta=meta)
+
+
+def _lattice_streets(n: int, cols: int) -> np.ndarray:
+    """``(k, 2)`` node pairs of the horizontal and vertical lattice neighbours."""
+    node = np.arange(n)
+    right = node[(node % cols != cols - 1) & (node + 1 < n)]
+    down = node[node + cols < n]
+    return np.concatenate([np.column_stack([right, right + 1]), np.column_stack([down, down + cols])])
+
+
+def _spanning_tree(n: int, ends: np.ndarray, rng: np.random.Generator) -> np.ndarray:
+    """Mask of the streets in a random spanning tree (minimum tree under random weights)."""
+    weights = rng.random(len(ends)) + 1.0  # > 0: scipy treats 0 as "no edge"
+    graph = coo_matrix((weights, (ends[:, 0], ends[:, 1])), shape=(n, n)).tocsr()
+    tree = minimum_spanning_tree(graph).tocoo()
+    low, high = np.minimum(tree.row, tree.col), np.maximum(tree.row, tree.col)
+    tree_codes = low.astype(np.int64) * n + high
+    codes = ends[:, 0].astype(np.int64) * n + ends[:, 1]
+    return np.isin(codes, tree_codes, assume_unique=True)
+
+
+def _jittered_positions(n: int, cols: int, rng: np.random.Generator) -> np.ndarray:
+    node = np.arange(n)
+    grid = np.column_stack([node % cols, node // cols]).astype(np.float64) * SPACING
+    # Whole metres, as DIMACS coordinate files hold integers.
+    return np.round(grid + rng.uniform(-0.3, 0.3, size=(n, 2)) * SPACING)

@@ -1,0 +1,43 @@
+"""Tag queries ``{tags: {key: value}}``, with osmnx's ``features_from_*`` semantics.
+
+A value is a string (the tag must equal it), a list of strings (any of
+them), or ``true`` (the key must be present).  A query with several keys
+matches a feature that satisfies *any* of them, as osmnx's does.
+"""
+
+from __future__ import annotations
+
+from typing import Any, Mapping
+
+from tlplan.errors import ProblemError
+
+TagQuery = dict[str, Any]
+
+
+def check_query(query: Any, path: tuple) -> TagQuery:
+    """``query`` if it is a well-formed, non-empty tag query."""
+    if not isinstance(query, dict) or not query:
+        raise ProblemError(f"tags must be a non-empty mapping like {{amenity: fuel}}, got {query!r}", path=path)
+    for key, value in query.items():
+        ok = value is True or isinstance(value, str) or (
+            isinstance(value, list) and value and all(isinstance(v, str) for v in value)
+        )
+        if not ok:
+            raise ProblemError(f"tag {key}: expected a string, a list of strings or true, got {value!r}", path=path)
+    return query
+
+
+def matches(tags: Mapping[str, str], query: TagQuery) -> bool:
+    """Whether a feature with ``tags`` satisfies ``query``."""
+    for key, wanted in query.items():
+        value = tags.get(key)
+        if value is None:
+            continue
+        if wanted is True or value == wanted or (isinstance(wanted, list) and value in wanted):
+            return True
+    return False
+
+
+def query_keys(queries: list[TagQuery]) -> set[str]:
+    """Every tag key some query looks at (to skip untagged features quickly)."""
+    return {key for query in queries for key in query}
