@@ -20,7 +20,7 @@ Examples
 >>> to_text(f)
 'F bread_s & F ice_cream_s'
 >>> to_text(parse("!a U b -> c"))
-'(!a U b) -> c'
+'!a U b -> c'
 >>> atoms(parse("a U (b | X c)"))
 ('a', 'b', 'c')
 """
