@@ -1,0 +1,465 @@
+"""A YAML problem file -> a validated :class:`Problem`.
+
+Everything that can be checked without loading a map is checked here, before
+any work: the shape of every key (see ``docs/problem-format.md``), grid cells
+inside the grid and off obstacles, referenced files present, the formula
+parsing and being co-safe, relaxation rules being sensible.  Every error is a
+:class:`~tlplan.errors.ProblemError` whose message reads
+``problem.yaml:14: relaxations[1].cost: expected a number >= 0, got 'five'``.
+
+Errors found later (by the environment loader, the translator...) carry a key
+path; :meth:`Problem.located` adds the file and line to them.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import re
+from contextlib import contextmanager
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from tlplan.errors import FormulaError, ProblemError, TlplanError
+from tlplan.schema import (
+    Bool, DictOf, Enum, Int, ListOf, LocatedYAML, Map, Nullable, Number, OneOf, OneOrList, Str,
+    Tuple, Variant, fail, format_path, load_yaml, show,
+)
+
+__all__ = ["Problem", "load_problem", "with_overrides", "PROP_PATTERN", "HEURISTICS", "NETWORK_TYPES"]
+
+PROP_PATTERN = r"[a-z_][a-z0-9_]*"
+HEURISTICS = ("zero", "paper", "admissible")
+NETWORK_TYPES = ("drive", "walk", "bike", "all")
+ENV_KINDS = ("grid", "osm", "graphml", "dimacs")
+
+# ---------------------------------------------------------------------------
+# the schema
+
+PROP = Str(PROP_PATTERN, what=f"a proposition name matching {PROP_PATTERN}")
+FILE = Str(what="a file name")
+CELL = Tuple(Int(min=0), Int(min=0), what="a [row, col] cell of integers >= 0")
+
+
+def _single_cell_hint(value, path, doc):
+    if len(value) == 2 and all(isinstance(v, int) and not isinstance(v, bool) for v in value):
+        fail(f"expected a list of [row, col] cells, got {show(value)} (for one cell write [{show(value)}])", path)
+
+
+CELLS = ListOf(CELL, what="a list of [row, col] cells", check=_single_cell_hint)
+RECT = Tuple(Int(min=0), Int(min=0), Int(min=0), Int(min=0),
+             what="an [r0, c0, r1, c1] rectangle of integers >= 0 with r0 <= r1 and c0 <= c1",
+             check=lambda r: r[0] <= r[2] and r[1] <= r[3])
+NODE_ID = OneOf(Int(), Str(), what="a node id (an integer or a string)")
+LATLON = Tuple(Number(min=-90, max=90), Number(min=-180, max=180),
+               what="a [lat, lon] point in degrees (lat in [-90, 90], lon in [-180, 180])")
+XY = Tuple(Number(), Number(), what="a [lat, lon] (or [y, x]) point of numbers")
+TAG_VALUE = OneOf(Str(), Enum(True), ListOf(Str(), what="a non-empty list of strings", min_len=1),
+                  what="a string, a list of strings or true")
+TAGS = DictOf(Str(what="a tag key"), TAG_VALUE, what="a tag query like {amenity: fuel}", min_len=1)
+
+
+def _node_ref(point, tags: bool):
+    """Validator of one node reference (or label entry) on a graph."""
+    if tags:
+        entry = Map(optional={"tags": TAGS, "point": point}, exactly_one=[("tags", "point")],
+                    what="{tags: {...}} or {point: [lat, lon]}")
+        return OneOf(Int(), Str(), entry, what="a node id, {tags: {...}} or {point: [lat, lon]}")
+    entry = Map(required={"point": point}, what="{point: [lat, lon]}")
+    return OneOf(Int(), Str(), entry, what="a node id or {point: [lat, lon]}")
+
+
+COUNT = OneOf(Int(min=0), Tuple(Int(min=0), Int(min=0), what="a [min, max] range with 0 <= min <= max",
+                                check=lambda r: r[0] <= r[1]),
+              what="a count (an integer >= 0) or a [min, max] range")
+RANDOM_LABELS = Map(required={"counts": DictOf(PROP, COUNT, what="a mapping of propositions to counts")},
+                    optional={"seed": (Int(min=0), 0), "exclude_start": (Bool(), True)},
+                    what="a mapping {seed: N, counts: {...}}")
+
+KIND_SCHEMAS = {
+    "grid": Map(
+        required={"size": Tuple(Int(min=1), Int(min=1), what="a [rows, cols] size of integers >= 1")},
+        optional={"connectivity": (Enum(4, 8), 4), "obstacles": (CELLS, []),
+                  "obstacle_rects": ListOf(RECT, what="a list of [r0, c0, r1, c1] rectangles")},
+        what="a grid mapping {size: [rows, cols], ...}"),
+    "osm": Map(optional={"file": FILE, "place": Str(what="a place name"),
+                         "network_type": (Enum(*NETWORK_TYPES), "drive")},
+               exactly_one=[("file", "place")], what="an osm mapping {file: FILE} or {place: NAME}"),
+    "graphml": Map(required={"file": FILE}, optional={"weight": (Str(what="an edge attribute name"), "length")},
+                   what="a graphml mapping {file: FILE}"),
+    "dimacs": Map(required={"graph": FILE}, optional={"coordinates": FILE},
+                  what="a dimacs mapping {graph: FILE.gr}"),
+}
+_LABEL_VALUES = {
+    "grid": CELLS,
+    "osm": OneOrList(_node_ref(LATLON, True), what="a list of node ids, {tags: {...}} or {point: [lat, lon]}"),
+    "graphml": OneOrList(_node_ref(XY, True), what="a list of node ids, {tags: {...}} or {point: [lat, lon]}"),
+    "dimacs": OneOrList(_node_ref(XY, False), what="a list of node ids or {point: [lat, lon]}"),
+}
+_STARTS = {"grid": CELL, "osm": _node_ref(LATLON, False), "graphml": _node_ref(XY, False),
+           "dimacs": _node_ref(XY, False)}
+ENVIRONMENT = Variant({
+    kind: Map(required={kind: KIND_SCHEMAS[kind], "start": _STARTS[kind]},
+              optional={"labels": (DictOf(PROP, _LABEL_VALUES[kind], what="a mapping of propositions to nodes"), {}),
+                        "random_labels": RANDOM_LABELS},
+              what="an environment mapping")
+    for kind in ENV_KINDS
+}, what="an environment mapping with one of grid, osm, graphml, dimacs")
+
+FORMULA = OneOf(Str(what="a formula string"), Map(required={"hoa": FILE}, what="{hoa: FILE}"),
+                what="a formula string or {hoa: FILE}")
+
+
+def _check_edit(value, path, doc, same_ok=False):
+    a, b = value["from"], value["to"]
+    if a is None and b is None:
+        fail("from and to cannot both be null (a rule substitutes, deletes or inserts one proposition)", path)
+    if a == b and not same_ok:
+        fail(f"from and to are the same proposition {a!r} (the rule would change nothing)", path)
+
+
+RULE = Map(required={"from": Nullable(PROP), "to": Nullable(PROP), "cost": Number(min=0)},
+           what="a rule {from: PROP, to: PROP, cost: NUMBER}", check=_check_edit)
+STATE = OneOf(Str(), Int(), what="a state name (a string or an integer)")
+TRANSITION = Map(required={"src": STATE, "dst": STATE, "from": Nullable(PROP), "to": Nullable(PROP),
+                           "cost": Number(min=0)},
+                 what="a transition {src, dst, from, to, cost}",
+                 check=lambda v, p, d: _check_edit(v, p, d, same_ok=v["src"] != v["dst"]))
+
+
+def _check_wfse(w, path, doc):
+    states = {}
+    for i, s in enumerate(w["states"]):
+        if s in states:
+            fail(f"duplicate state {show(s)} (also states[{states[s]}])", path + ("states", i))
+        states[s] = i
+    names = ", ".join(show(s) for s in states)
+
+    def known(s, where):
+        if s not in states:
+            fail(f"unknown state {show(s)} (states: {names})", path + where)
+
+    known(w["initial"], ("initial",))
+    for i, s in enumerate(w["final"]):
+        known(s, ("final", i))
+    for i, t in enumerate(w["transitions"]):
+        known(t["src"], ("transitions", i, "src"))
+        known(t["dst"], ("transitions", i, "dst"))
+
+
+WFSE = Map(required={"states": ListOf(STATE, what="a list of state names", min_len=1), "initial": STATE,
+                     "final": ListOf(STATE, what="a list of state names", min_len=1),
+                     "transitions": ListOf(TRANSITION, what="a list of transitions")},
+           what="a WFSE {states, initial, final, transitions}", check=_check_wfse)
+RELAXATIONS = Nullable(OneOf(ListOf(RULE, what="a list of rules"),
+                             Map(required={"wfse": WFSE}, what="{wfse: {...}}"),
+                             what="a list of rules or {wfse: {...}}"))
+TOP = Map(required={"environment": ENVIRONMENT, "formula": FORMULA},
+          optional={"name": Str(what="a name"), "relaxations": (RELAXATIONS, None),
+                    "lambda": (Number(min=0), 1.0), "gamma": (Nullable(Number(min=0)), None),
+                    "heuristic": (Nullable(Enum(*HEURISTICS)), None)},
+          what="a mapping with keys environment, formula, ...")
+
+# ---------------------------------------------------------------------------
+# the problem
+
+
+@dataclass
+class Problem:
+    """A validated problem file.
+
+    Attributes
+    ----------
+    path : Path
+        The problem file, as given.
+    base_dir : Path
+        Its folder (absolute); relative file names resolve against it.
+    name : str
+        ``name:`` or the file's stem.
+    environment : dict
+        The validated ``environment:`` mapping, defaults filled in (``labels``
+        ``{}``, grid ``connectivity`` 4 and ``obstacles`` ``[]``, osm
+        ``network_type`` ``"drive"``, graphml ``weight`` ``"length"``,
+        random_labels ``seed`` 0 and ``exclude_start`` true); a label given as
+        one entry becomes a one-item list.  File names are as written.
+    formula : str or None
+        The formula text (None when the formula is an automaton file).
+    hoa_path : Path or None
+        The resolved ``formula: {hoa: FILE}``.
+    relaxations : list of dict, dict or None
+        Rule dicts ``{"from", "to", "cost"}`` (None for a deletion's ``to`` /
+        an insertion's ``from``), or ``{"wfse": {...}}``, or None.
+    lam : float
+        ``lambda:`` (default 1).
+    gamma : float or None
+    heuristic : str or None
+    warnings : list of str
+        ``file:LINE: key.path: ...`` messages about unused propositions etc.
+    files : dict of key path -> Path
+        Every referenced file, resolved, e.g. ``("environment", "osm", "file")``.
+    formula_atoms : tuple of str or None
+        The formula's propositions (None if unknown).
+    """
+
+    path: Path
+    base_dir: Path
+    name: str
+    environment: dict
+    formula: str | None
+    hoa_path: Path | None
+    relaxations: list | dict | None
+    lam: float = 1.0
+    gamma: float | None = None
+    heuristic: str | None = None
+    warnings: list = field(default_factory=list)
+    files: dict = field(default_factory=dict)
+    formula_atoms: tuple | None = None
+    source: LocatedYAML | None = field(default=None, repr=False, compare=False)
+
+    @property
+    def env_kind(self) -> str:
+        """``"grid"``, ``"osm"``, ``"graphml"`` or ``"dimacs"``."""
+        return next(k for k in ENV_KINDS if k in self.environment)
+
+    def line_of(self, path) -> int:
+        """The line of ``path`` (or of its deepest prefix written in the file)."""
+        return self.source.line_of(path) if self.source is not None else 1
+
+    def locate(self, err: TlplanError, prefix: tuple = ()) -> TlplanError:
+        """``err`` with ``file:LINE: key.path:`` in front of its message.
+
+        A :class:`ProblemError` is placed at its ``path`` (taken relative to
+        ``prefix`` unless it starts with a top-level key); any other error at
+        ``prefix``.  The result has the same class and attributes as ``err``;
+        an error already located is returned as it is.
+        """
+        if getattr(err, "located", False) or self.source is None:
+            return err
+        path = tuple(getattr(err, "path", ()) or ())
+        if isinstance(err, ProblemError):
+            reason = err.reason
+            if not path or (path[0] not in TOP.keys and tuple(prefix[:1]) != path[:1]):
+                path = tuple(prefix) + path
+        else:
+            reason, path = str(err), tuple(prefix)
+        new = type(err).__new__(type(err))
+        new.__dict__.update(err.__dict__)
+        new.args = (self.source.message(reason, path, getattr(err, "line", None)),)
+        if isinstance(err, ProblemError):
+            new.path = path
+        new.located = True
+        new.__cause__ = err
+        return new
+
+    @contextmanager
+    def located(self, prefix: tuple = ()):
+        """Re-raise any :class:`TlplanError` raised inside with file and line
+        (see :meth:`locate`)::
+
+            with problem.located(("environment",)):
+                ts = load_environment(problem.environment, problem.base_dir, cache)
+        """
+        try:
+            yield self
+        except TlplanError as err:
+            located = self.locate(err, tuple(prefix))
+            if located is err:
+                raise
+            raise located from err
+
+
+def load_problem(path: str | Path) -> Problem:
+    """Read and validate a problem file.
+
+    Raises
+    ------
+    ProblemError
+        For every mistake in the file, with ``file:LINE: key.path: reason``.
+    """
+    path = Path(path)
+    doc = load_yaml(path, str(path))
+    try:
+        return _build(doc, path)
+    except ProblemError as err:
+        raise doc.locate(err) from None
+
+
+def with_overrides(problem: Problem, *, lam: float | None = None, gamma: float | None = None,
+                   heuristic: str | None = None) -> Problem:
+    """A copy of ``problem`` with command-line values replacing the file's
+    (None keeps the file's value).  Raises :class:`ProblemError` for bad values."""
+    changes = {}
+    for name, value, check in (("lambda", lam, Number(min=0)), ("gamma", gamma, Number(min=0)),
+                               ("heuristic", heuristic, Enum(*HEURISTICS))):
+        if value is not None:
+            try:
+                check(value, (name,), LocatedYAML(None, ""))
+            except ProblemError as err:
+                raise ProblemError(f"{name}: {err.reason}", path=(name,)) from None
+            changes["lam" if name == "lambda" else name] = float(value) if name != "heuristic" else value
+    return dataclasses.replace(problem, **changes)
+
+
+# ---------------------------------------------------------------------------
+# the work
+
+
+def _build(doc: LocatedYAML, path: Path) -> Problem:
+    if doc.data is None:
+        fail("empty problem file (expected a mapping with keys environment, formula, ...)", ())
+    top = TOP(doc.data, (), doc)
+    base_dir = path.parent.resolve()
+    env = top["environment"]
+    kind = next(k for k in ENV_KINDS if k in env)
+    if kind == "grid":
+        _check_grid(env)
+    files = {}
+    for key in ("file", "graph", "coordinates"):
+        if isinstance(env[kind].get(key), str):
+            where = ("environment", kind, key)
+            files[where] = _existing_file(env[kind][key], base_dir, where)
+    hoa_path = None
+    formula = top["formula"]
+    if isinstance(formula, dict):
+        hoa_path = files[("formula", "hoa")] = _existing_file(formula["hoa"], base_dir, ("formula", "hoa"))
+        formula, atoms = None, _hoa_atoms(hoa_path)
+    else:
+        atoms = _formula_atoms(formula)
+    problem = Problem(
+        path=path, base_dir=base_dir, name=top.get("name") or path.stem, environment=env, formula=formula,
+        hoa_path=hoa_path, relaxations=top["relaxations"], lam=float(top["lambda"]),
+        gamma=None if top["gamma"] is None else float(top["gamma"]), heuristic=top["heuristic"],
+        files=files, formula_atoms=atoms, source=doc,
+    )
+    problem.warnings = _warnings(problem, doc)
+    return problem
+
+
+def _existing_file(name: str, base_dir: Path, where: tuple) -> Path:
+    file = Path(name).expanduser()
+    if not file.is_absolute():
+        file = base_dir / file
+    file = file.resolve()
+    if file.is_dir():
+        fail(f"{name!r} is a directory, not a file (resolved to {file})", where)
+    if not file.is_file():
+        fail(f"no such file {name!r} (resolved to {file})", where)
+    return file
+
+
+def _check_grid(env: dict) -> None:
+    grid = env["grid"]
+    rows, cols = grid["size"]
+    obstacles = set()
+
+    def inside(cell, where):
+        if cell[0] >= rows or cell[1] >= cols:
+            fail(f"cell [{cell[0]}, {cell[1]}] is outside the {rows}x{cols} grid", where)
+
+    for i, cell in enumerate(grid["obstacles"]):
+        inside(cell, ("environment", "grid", "obstacles", i))
+        obstacles.add(tuple(cell))
+    rects = grid.get("obstacle_rects", [])
+    for i, (r0, c0, r1, c1) in enumerate(rects):
+        inside((r1, c1), ("environment", "grid", "obstacle_rects", i))
+
+    def free(cell, where):
+        inside(cell, where)
+        r, c = cell
+        if (r, c) in obstacles or any(r0 <= r <= r1 and c0 <= c <= c1 for r0, c0, r1, c1 in rects):
+            fail(f"cell [{r}, {c}] is an obstacle", where)
+
+    free(env["start"], ("environment", "start"))
+    for prop, cells in env["labels"].items():
+        for i, cell in enumerate(cells):
+            free(cell, ("environment", "labels", prop, i))
+
+
+def _formula_module():
+    """``tlplan.logic.formula`` if it exists (it is written in parallel)."""
+    try:
+        from tlplan.logic import formula as module
+    except ModuleNotFoundError as err:
+        if err.name in ("tlplan.logic.formula", "tlplan.logic"):
+            return None
+        raise
+    return module if hasattr(module, "parse") else None
+
+
+_WORD = re.compile(r"[A-Za-z_][A-Za-z0-9_]*")
+_KEYWORDS = {"true", "false", "and", "or", "not", "xor", "implies", "iff"}
+
+
+def _formula_atoms(text: str) -> tuple[str, ...] | None:
+    """Parse and co-safety-check ``text``; its atoms (regex fallback without the parser)."""
+    module = _formula_module()
+    if module is None:
+        return tuple(sorted({w for w in _WORD.findall(text) if w[0].islower() and w not in _KEYWORDS}))
+    try:
+        f = module.parse(text)
+        if hasattr(module, "check_cosafe"):
+            module.check_cosafe(f, text)
+    except FormulaError as err:
+        fail(str(err), ("formula",))
+    return tuple(sorted(module.atoms(f))) if hasattr(module, "atoms") else None
+
+
+_AP_LINE = re.compile(r"^AP:\s*\d+((?:\s+\"(?:[^\"\\]|\\.)*\")*)", re.M)
+
+
+def _hoa_atoms(path: Path) -> tuple[str, ...] | None:
+    """The ``AP:`` names of a HOA file, or None if they cannot be read."""
+    try:
+        text = path.read_text(errors="replace")
+    except OSError as err:
+        fail(f"cannot read {str(path)!r}: {err.strerror or err}", ("formula", "hoa"))
+    m = _AP_LINE.search(text)
+    return tuple(sorted(set(re.findall(r"\"((?:[^\"\\]|\\.)*)\"", m.group(1))))) if m else None
+
+
+def _warnings(problem: Problem, doc: LocatedYAML) -> list[str]:
+    """Propositions that occur in one place only (they can have no effect)."""
+    env = problem.environment
+    labelled: dict[str, tuple] = {}
+    for prop in env["labels"]:
+        labelled[prop] = ("environment", "labels", prop)
+    for prop in (env.get("random_labels") or {}).get("counts", {}):
+        labelled.setdefault(prop, ("environment", "random_labels", "counts", prop))
+    edits = []  # (from, to, key path)
+    relax = problem.relaxations
+    if isinstance(relax, list):
+        edits = [(r["from"], r["to"], ("relaxations", i)) for i, r in enumerate(relax)]
+    elif isinstance(relax, dict):
+        edits = [(t["from"], t["to"], ("relaxations", "wfse", "transitions", i))
+                 for i, t in enumerate(relax["wfse"]["transitions"])]
+    spec_side = {a for a, _, _ in edits if a is not None}
+    robot_side = {b for _, b, _ in edits if b is not None}
+    atoms = problem.formula_atoms
+    out: list[tuple[int, str]] = []
+
+    def warn(where, text):
+        out.append((doc.line_of(where), doc.message(text, where)))
+
+    for prop, cells in env["labels"].items():
+        if not cells:
+            warn(("environment", "labels", prop), f"proposition {prop!r} has an empty list: it holds nowhere")
+    for prop, where in labelled.items():
+        if atoms is not None and prop not in atoms and prop not in robot_side:
+            warn(where, f"proposition {prop!r} is not used by the formula or any relaxation")
+    seen = {}
+    for a, b, where in edits:
+        if a is not None and atoms is not None and a not in atoms:
+            warn(where + ("from",), f"proposition {a!r} does not occur in the formula (the rule never applies)")
+        if b is not None and b not in labelled:
+            warn(where + ("to",), f"proposition {b!r} is not a label of the environment (the rule never applies)")
+        if where[0] == "relaxations" and len(where) == 2:
+            if (a, b) in seen:
+                warn(where, f"a rule from {show(a)} to {show(b)} is already given as {format_path(seen[(a, b)])}"
+                            " (the cheaper one is used)")
+            seen.setdefault((a, b), where)
+    for prop in atoms or ():
+        if prop not in labelled and prop not in spec_side:
+            warn(("formula",), f"proposition {prop!r} is not a label of the environment and no relaxation "
+                               f"rewrites it (it never holds)")
+    out.sort(key=lambda x: x[0])
+    return [text for _, text in out]
