@@ -306,7 +306,7 @@ def with_overrides(problem: Problem, *, lam: float | None = None, gamma: float |
 
 def _build(doc: LocatedYAML, path: Path) -> Problem:
     if doc.data is None:
-        fail("empty problem file (expected a mapping with keys environment, formula, ...)", ())
+        fail("empty problem file (expected a mapping with keys environment, formula, ...)", (), line=1)
     top = TOP(doc.data, (), doc)
     base_dir = path.parent.resolve()
     env = top["environment"]

@@ -146,6 +146,19 @@ def _mark_line(exc) -> int | None:
     return mark.line + 1 if mark is not None else None
 
 
+def _yaml_problem(exc) -> str:
+    """yaml's problem text, with its context (``while parsing a flow mapping
+    that starts on line 2``)."""
+    problem = exc.problem or str(exc)
+    if exc.context:
+        context = exc.context
+        if exc.context_mark is not None and exc.problem_mark is not None \
+                and exc.context_mark.line != exc.problem_mark.line:
+            context += f" that starts on line {exc.context_mark.line + 1}"
+        problem += f" ({context})"
+    return problem
+
+
 def parse_yaml(text: str, file: str = "<string>") -> LocatedYAML:
     """Parse one YAML document into a :class:`LocatedYAML`.
 
@@ -154,7 +167,6 @@ def parse_yaml(text: str, file: str = "<string>") -> LocatedYAML:
     An empty document gives ``data = None``.
     """
     out = LocatedYAML(None, file)
-    loader = yaml.SafeLoader(text)
     count = [0]
 
     def bad(reason, line):
@@ -171,7 +183,9 @@ def parse_yaml(text: str, file: str = "<string>") -> LocatedYAML:
             try:
                 value = loader.construct_object(node, deep=True)
             except yaml.YAMLError as exc:
-                bad(f"malformed YAML: {getattr(exc, 'problem', None) or exc}", _mark_line(exc) or line)
+                bad(f"malformed YAML: {_yaml_problem(exc) if isinstance(exc, yaml.MarkedYAMLError) else exc}", _mark_line(exc) or line)
+            except (ValueError, TypeError, ArithmeticError):
+                bad(f"malformed YAML: cannot read {node.value!r} as {node.tag.replace('tag:yaml.org,2002:', '!!')}", line)
             if node.style is None and isinstance(value, str) and _FLOAT_RE.fullmatch(value):
                 value = float(value.replace("_", ""))
             if node.style is None and (value is None or isinstance(value, bool)) \
@@ -179,7 +193,7 @@ def parse_yaml(text: str, file: str = "<string>") -> LocatedYAML:
                 out.raw[path] = node.value
             return value
         if id(node) in active:
-            bad("malformed YAML: recursive alias", line)
+            bad("malformed YAML: recursive alias", out.lines.get(path, line))
         active = active | {id(node)}
         if isinstance(node, SequenceNode):
             if node.tag != _SEQ_TAG:
@@ -209,7 +223,7 @@ def parse_yaml(text: str, file: str = "<string>") -> LocatedYAML:
             try:
                 loader.flatten_mapping(node)  # YAML merge keys (<<: *anchor)
             except yaml.YAMLError as exc:
-                bad(f"malformed YAML: {getattr(exc, 'problem', None) or exc}", _mark_line(exc) or line)
+                bad(f"malformed YAML: {_yaml_problem(exc) if isinstance(exc, yaml.MarkedYAMLError) else exc}", _mark_line(exc) or line)
             result = {}
             for key_node, value_node in node.value:
                 if not isinstance(key_node, ScalarNode):
@@ -220,18 +234,20 @@ def parse_yaml(text: str, file: str = "<string>") -> LocatedYAML:
             return result
         bad("malformed YAML: unexpected node", line)  # pragma: no cover
 
+    loader = None
     try:
+        loader = yaml.SafeLoader(text)
         root = loader.get_single_node()
     except yaml.MarkedYAMLError as exc:
-        problem = exc.problem or str(exc)
-        bad(f"malformed YAML: {problem}", _mark_line(exc) or 1)
+        bad(f"malformed YAML: {_yaml_problem(exc)}", _mark_line(exc) or 1)
     except yaml.reader.ReaderError as exc:
         line = text.count("\n", 0, exc.position) + 1 if isinstance(exc.position, int) else 1
         bad(f"malformed YAML: {exc.reason}", line)
     except yaml.YAMLError as exc:
         bad(f"malformed YAML: {exc}", 1)
     finally:
-        loader.dispose()
+        if loader is not None:
+            loader.dispose()
     if root is None:
         return out
     out.lines[()] = root.start_mark.line + 1
