@@ -109,3 +109,21 @@ def automaton(formula, rules, fmt, backend):
     from tlplan.report.automaton import automaton_command_output
 
     click.echo(automaton_command_output(formula, list(rules), fmt, backend), nl=False)
+
+
+@main.command()
+@click.argument("problem_file", type=click.Path(dir_okay=False, path_type=Path))
+@click.argument("solution_file", type=click.Path(dir_okay=False, path_type=Path))
+@cache_option
+@click.option("-q", "--quiet", is_flag=True, help="Print nothing when the plan is valid.")
+@user_errors
+def verify(problem_file, solution_file, cache_dir, quiet):
+    """Re-check the plan in SOLUTION_FILE against PROBLEM_FILE, independently of the search.
+
+    Exit 0 when the trajectory follows the environment from the start, every
+    relaxation is an allowed rule, the DFA accepts the spec word and the costs
+    add up; exit 1 with the first violation otherwise.
+    """
+    from tlplan.commands import verify_command
+
+    sys.exit(verify_command(problem_file, solution_file, cache_dir, quiet))

@@ -62,3 +62,33 @@ def solve_command(problem_file: Path, *, heuristic, engine, gamma, lam, time_lim
         print_summary(doc)
     return exit_status(doc)
 
+
+
+def verify_command(problem_file: Path, solution_file: Path, cache_dir, quiet: bool) -> int:
+    """``tlplan verify``: re-check a plan independently of the search; 0 valid, 1 not."""
+    import json
+
+    from tlplan.errors import SolutionError
+    from tlplan.planner import build_automata
+    from tlplan.env import load_environment
+    from tlplan.verify import Violation, verify_plan
+
+    problem = load(problem_file, None, quiet=True)
+    try:
+        doc = json.loads(Path(solution_file).read_text())
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as err:
+        raise SolutionError(f"{solution_file}: cannot read the solution: {err}") from err
+    if not isinstance(doc, dict):
+        raise SolutionError(f"{solution_file}: expected a JSON object as written by `tlplan solve`")
+    lam = doc.get("lambda", problem.lam)
+    with problem.located(("environment",)):
+        ts = load_environment(problem.environment, problem.base_dir, cache_dir)
+    dfa, wfse, _ = build_automata(problem)
+    try:
+        verify_plan(ts, dfa, wfse, float(lam), doc)
+    except Violation as violation:
+        print(f"invalid: {violation}", file=sys.stderr)
+        return 1
+    if not quiet:
+        print(f"valid: {len(doc['trajectory'])} steps, cost {doc['cost']['total']:.10g}", file=sys.stderr)
+    return EXIT_OK
