@@ -392,7 +392,7 @@ class Enum(Validator):
         self.what = "one of " + ", ".join(show(c) for c in choices)
 
     def accepts(self, x):
-        return not isinstance(x, (dict, list))
+        return any(type(x) is type(c) for c in self.choices)
 
     def __call__(self, x, path, doc):
         # bools are not the ints 0/1 here
