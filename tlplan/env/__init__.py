@@ -7,12 +7,16 @@ Every loader returns a :class:`~tlplan.env.ts.TransitionSystem`;
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any, Callable
+from typing import Callable
 
 from tlplan.env.cache import GraphCache
 from tlplan.env.dimacs import load_dimacs
+from tlplan.env.graphml import feature_points as graphml_features
+from tlplan.env.graphml import load_graphml
 from tlplan.env.grid import load_grid
-from tlplan.env.labels import LabelWarning, NodeResolver, random_labels, resolve_labels, resolve_start
+from tlplan.env.labels import FeatureReader, LabelWarning, NodeResolver, random_labels, resolve_labels, resolve_start
+from tlplan.env.osm import feature_points as osm_features
+from tlplan.env.osm import load_osm
 from tlplan.env.spec import require_mapping
 from tlplan.env.ts import TransitionSystem
 from tlplan.errors import ProblemError
@@ -69,9 +73,11 @@ def load_environment(spec: dict, base_dir: Path, cache_dir: Path | None = None) 
 def _loaders() -> dict[str, Callable[..., TransitionSystem]]:
     return {
         "grid": lambda options, base_dir, cache, path: load_grid(options, path),
+        "osm": load_osm,
+        "graphml": load_graphml,
         "dimacs": load_dimacs,
     }
 
 
-def _feature_readers() -> dict[str, Any]:
-    return {}
+def _feature_readers() -> dict[str, FeatureReader]:
+    return {"osm": osm_features, "graphml": graphml_features}

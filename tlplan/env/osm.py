@@ -1,0 +1,342 @@
+"""OpenStreetMap street networks: local extracts (``.osm``, ``.osm.bz2``, ``.osm.pbf``) or a place name.
+
+Extracts are read with pyosmium, one reader for all three formats, so the
+XML and PBF forms of an extract give the same graph.  The graph is built the
+way osmnx builds it, without its per-edge Python objects:
+
+1. ways with a ``highway`` tag pass osmnx's own network filter for the
+   network type (its Overpass QL filter string, parsed into conditions);
+2. consecutive way nodes give edges with great-circle lengths, in both
+   directions unless the way is one-way (``oneway=yes|true|1|-1|reverse``,
+   ``junction=roundabout``); walking networks are fully bidirectional;
+3. **the largest strongly connected component is kept** (osmnx keeps the
+   largest *weakly* connected one; the planner wants every node reachable
+   from every start);
+4. the topology is simplified with osmnx's endpoint rules: interior nodes of
+   chains disappear and chain lengths add up.
+
+osmnx itself is imported lazily (it takes over a second) and only for the
+network filter and for downloading places.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import importlib.metadata
+import re
+from pathlib import Path
+from typing import Iterator
+
+import numpy as np
+import osmium
+
+from tlplan.env.cache import GraphCache
+from tlplan.env.graphs import great_circle, largest_strong_component, strong_part
+from tlplan.env.spec import resolve_file
+from tlplan.env.tags import TagQuery, matches, query_keys
+from tlplan.env.ts import TransitionSystem, csr_from_arcs
+from tlplan.errors import EnvironmentLoadError, ProblemError
+
+NETWORK_TYPES = ("drive", "drive_service", "walk", "bike", "all", "all_public")
+#: Seconds before an unanswered OpenStreetMap request counts as offline.
+REQUEST_TIMEOUT = 10
+# osmnx's values of the oneway tag (see osmnx.graph._add_paths).
+_ONEWAY = {"yes", "true", "1", "-1", "reverse", "T", "F"}
+_REVERSED = {"-1", "reverse", "T"}
+_CONDITION = re.compile(r'\["([^"]+)"(?:(=|!=|~|!~)"([^"]*)")?\]')
+
+
+def load_osm(spec: dict, base_dir: Path, cache: GraphCache, path: tuple = ("environment", "osm")) -> TransitionSystem:
+    """Load an ``osm: {file: ... | place: ..., network_type: drive}`` mapping (through the cache)."""
+    network_type = spec.get("network_type", "drive")
+    if network_type not in NETWORK_TYPES:
+        raise ProblemError(f"network_type must be one of {', '.join(NETWORK_TYPES)}, got {network_type!r}", path=path + ("network_type",))
+    if ("file" in spec) == ("place" in spec):
+        raise ProblemError("give exactly one of file: (a local extract) or place: (downloaded)", path=path)
+    if "place" in spec:
+        return download_place(spec["place"], network_type, cache, path + ("place",))
+    file = resolve_file(spec["file"], base_dir, path + ("file",))
+    key = cache.key("osm", [file], network_type=network_type, osmnx=importlib.metadata.version("osmnx"))
+    ts = cache.transition_system(key, lambda: read_osm(file, network_type))
+    ts.meta["source"] = str(file)  # the entry may have been cached from another path
+    return ts
+
+
+def read_osm(file: Path, network_type: str = "drive") -> TransitionSystem:
+    """Build the street network of an OSM extract.
+
+    Parameters
+    ----------
+    file : Path
+        ``.osm``, ``.osm.bz2`` or ``.osm.pbf``.
+    network_type : str
+        One of :data:`NETWORK_TYPES`, filtered as osmnx filters it.
+
+    Returns
+    -------
+    TransitionSystem
+        ``kind="osm"``, keys are OSM node ids, ``pos`` is ``[lat, lon]``,
+        lengths in metres; the largest strongly connected component, simplified.
+
+    Raises
+    ------
+    EnvironmentLoadError
+        The file is unreadable, has no streets of that type, or is clipped
+        (ways reference nodes the file does not contain).
+    """
+    conditions = network_conditions(network_type)
+    bidirectional = _bidirectional_types()
+    ways = [w for w in _highway_ways(file) if all(_holds(c, w.tags) for c in conditions)]
+    if not ways:
+        raise EnvironmentLoadError(f"{file}: no '{network_type}' streets in this extract")
+    ids, lat, lon, tails, heads = _segments(ways, network_type in bidirectional)
+    keep = largest_strong_component(len(ids), tails, heads)
+    arc_in = keep[tails] & keep[heads]
+    tails, heads = tails[arc_in], heads[arc_in]
+    lengths = great_circle(lat[tails], lon[tails], lat[heads], lon[heads])
+    nodes, tails, heads, lengths = simplify(len(ids), tails, heads, lengths)
+    indptr, indices, weights = csr_from_arcs(len(nodes), tails, heads, lengths)
+    return TransitionSystem(
+        indptr,
+        indices,
+        weights,
+        keys=ids[nodes].tolist(),
+        pos=np.column_stack([lat[nodes], lon[nodes]]),
+        kind="osm",
+        meta={"source": str(file), "crs": "EPSG:4326", "network_type": network_type},
+    )
+
+
+def network_conditions(network_type: str) -> list[tuple[str, str | None, str | None]]:
+    """osmnx's network filter for ``network_type`` as ``(key, operator, value)`` conditions.
+
+    The filter is Overpass QL, e.g. ``["highway"]["area"!~"yes"]...``; operators
+    are ``None`` (key present), ``=``, ``!=``, ``~`` and ``!~`` (regular
+    expressions, unanchored, as in Overpass).
+    """
+    from osmnx._overpass import _get_network_filter  # lazy: importing osmnx costs a second
+
+    text = _get_network_filter(network_type)
+    conditions = [(key, op or None, value) for key, op, value in _CONDITION.findall(text)]
+    if not conditions or _CONDITION.sub("", text).strip():
+        raise EnvironmentLoadError(f"cannot interpret osmnx's '{network_type}' filter: {text}")
+    return conditions
+
+
+def _holds(condition: tuple[str, str | None, str | None], tags: osmium.osm.TagList) -> bool:
+    key, op, value = condition
+    actual = tags.get(key)
+    if op is None:
+        return actual is not None
+    if op == "=":
+        return actual == value
+    if op == "!=":
+        return actual != value
+    found = actual is not None and re.search(value, actual) is not None
+    return found if op == "~" else not found
+
+
+class _Way:
+    """The parts of an OSM way the graph needs (osmium objects die with the iteration)."""
+
+    __slots__ = ("tags", "refs", "lat", "lon")
+
+    def __init__(self, way: osmium.osm.Way, file: Path):
+        self.tags = dict(way.tags)
+        self.refs = [n.ref for n in way.nodes]
+        locations = [n.location for n in way.nodes]
+        if not all(loc.valid() for loc in locations):
+            raise EnvironmentLoadError(
+                f"{file}: way {way.id} references nodes missing from the file: the extract was clipped "
+                "(re-extract with `osmium extract --strategy complete_ways`, or use a larger area)"
+            )
+        self.lat = [loc.lat for loc in locations]
+        self.lon = [loc.lon for loc in locations]
+
+
+def _highway_ways(file: Path) -> Iterator[_Way]:
+    for obj in _objects(file, osmium.filter.KeyFilter("highway")):
+        if obj.is_way():
+            yield _Way(obj, file)
+
+
+def _objects(file: Path, *filters: object, areas: bool = False) -> Iterator[osmium.osm.OSMObject]:
+    """The objects of ``file`` with node locations, turning reader failures into EnvironmentLoadError."""
+    try:
+        processor = osmium.FileProcessor(str(file)).with_locations()
+        if areas:
+            processor = processor.with_areas()
+        for f in filters:
+            processor = processor.with_filter(f)
+        yield from processor
+    except RuntimeError as exc:  # libosmium reports corrupt input as RuntimeError
+        raise EnvironmentLoadError(f"{file}: not a readable OSM file ({exc})") from exc
+
+
+def _segments(ways: list[_Way], bidirectional: bool):
+    """Node ids/coordinates and the directed node-to-node segments of ``ways``."""
+    refs, lat, lon, way_of, forward, backward = [], [], [], [], [], []
+    for w, way in enumerate(ways):
+        one_way = not bidirectional and (way.tags.get("oneway") in _ONEWAY or way.tags.get("junction") == "roundabout")
+        reverse = one_way and way.tags.get("oneway") in _REVERSED
+        refs += way.refs[::-1] if reverse else way.refs
+        lat += way.lat[::-1] if reverse else way.lat
+        lon += way.lon[::-1] if reverse else way.lon
+        way_of += [w] * len(way.refs)
+        forward.append(True)
+        backward.append(not one_way)
+    refs, way_of = np.array(refs, dtype=np.int64), np.array(way_of, dtype=np.int64)
+    ids, node = np.unique(refs, return_inverse=True)
+    node_lat, node_lon = np.zeros(len(ids)), np.zeros(len(ids))
+    node_lat[node], node_lon[node] = lat, lon
+    # A segment joins consecutive nodes of one way; repeated nodes (as osmnx's groupby) are skipped.
+    seg = (way_of[1:] == way_of[:-1]) & (node[1:] != node[:-1])
+    u, v, w = node[:-1][seg], node[1:][seg], way_of[1:][seg]
+    two_way = np.array(backward)[w]
+    tails = np.concatenate([u, v[two_way]])
+    heads = np.concatenate([v, u[two_way]])
+    return ids, node_lat, node_lon, tails, heads
+
+
+def simplify(n: int, tails: np.ndarray, heads: np.ndarray, lengths: np.ndarray):
+    """Contract chains of interior nodes, as ``osmnx.simplify_graph`` does.
+
+    A node is an endpoint (osmnx's rules) if it has a self-loop, no incoming
+    or no outgoing edge, or not exactly two neighbours with degree 2 or 4
+    (counting parallel edges).  Every other node is interior to a chain;
+    each chain from an endpoint to the next becomes one edge whose length is
+    the sum of its segments.  Nodes without edges are dropped.
+
+    Returns
+    -------
+    nodes : ndarray of int64
+        The kept (endpoint) nodes, ascending, as indices into ``0 .. n-1``.
+    tails, heads : ndarray of int64
+        The contracted edges, renumbered into ``nodes``.
+    lengths : ndarray of float64
+    """
+    endpoint = _endpoints(n, tails, heads)
+    order = np.lexsort((lengths, heads, tails))
+    out_ptr = np.searchsorted(tails[order], np.arange(n + 1))
+    out_head, out_len = heads[order].tolist(), lengths[order].tolist()
+    ptr, is_end = out_ptr.tolist(), endpoint.tolist()
+    new_t, new_h, new_l = [], [], []
+    for u in np.flatnonzero(endpoint).tolist():
+        for e in range(ptr[u], ptr[u + 1]):
+            prev, cur, total = u, out_head[e], out_len[e]
+            for _ in range(n):  # a chain is at most n long; the bound guards against rings
+                if is_end[cur]:
+                    break
+                # Heads are sorted and the shortest parallel edge comes first.
+                nxt = next((e2 for e2 in range(ptr[cur], ptr[cur + 1]) if out_head[e2] != prev), None)
+                if nxt is None:
+                    break
+                prev, cur, total = cur, out_head[nxt], total + out_len[nxt]
+            new_t.append(u)
+            new_h.append(cur)
+            new_l.append(total)
+    new_t, new_h = np.array(new_t, dtype=np.int64), np.array(new_h, dtype=np.int64)
+    kept = np.zeros(n, dtype=bool)
+    kept[new_t] = kept[new_h] = True
+    nodes = np.flatnonzero(kept)
+    renumber = np.cumsum(kept) - 1
+    return nodes, renumber[new_t], renumber[new_h], np.array(new_l, dtype=np.float64)
+
+
+def _endpoints(n: int, tails: np.ndarray, heads: np.ndarray) -> np.ndarray:
+    in_deg = np.bincount(heads, minlength=n)
+    out_deg = np.bincount(tails, minlength=n)
+    self_loop = np.zeros(n, dtype=bool)
+    self_loop[tails[tails == heads]] = True
+    # Distinct neighbours in either direction: unique unordered pairs, counted at both ends.
+    pairs = np.unique(np.column_stack([np.minimum(tails, heads), np.maximum(tails, heads)]), axis=0)
+    pairs = pairs[pairs[:, 0] != pairs[:, 1]]
+    neighbours = np.bincount(pairs.ravel(), minlength=n)
+    degree = in_deg + out_deg
+    chain_like = (neighbours == 2) & ((degree == 2) | (degree == 4))
+    return self_loop | (in_deg == 0) | (out_deg == 0) | ~chain_like
+
+
+def _bidirectional_types() -> list[str]:
+    import osmnx  # lazy, see the module docstring
+
+    return list(osmnx.settings.bidirectional_network_types)
+
+
+def feature_points(source: str, queries: list[TagQuery]) -> list[np.ndarray]:
+    """For each tag query, the ``[lat, lon]`` of the matching features of an OSM file.
+
+    Features are tagged nodes (at their location) and areas (closed ways and
+    multipolygon relations, at the mean of their outer ring's nodes); open
+    ways count at the mean of their nodes.
+    """
+    keys = query_keys(queries)
+    found: list[list[tuple[float, float]]] = [[] for _ in queries]
+    for obj in _objects(Path(source), osmium.filter.KeyFilter(*keys), areas=True):
+        if obj.is_way() and obj.is_closed():
+            continue  # it comes again as an area
+        hits = [i for i, q in enumerate(queries) if matches(obj.tags, q)]
+        if hits:
+            point = _feature_point(obj)
+            for i in hits if point is not None else ():
+                found[i].append(point)
+    return [np.array(points, dtype=np.float64).reshape(-1, 2) for points in found]
+
+
+def _feature_point(obj: osmium.osm.OSMObject) -> tuple[float, float] | None:
+    if obj.is_node():
+        return (obj.location.lat, obj.location.lon) if obj.location.valid() else None
+    if obj.is_area():
+        locations = [n.location for ring in obj.outer_rings() for n in ring]
+    else:
+        locations = [n.location for n in obj.nodes]
+    locations = [loc for loc in locations if loc.valid()]
+    if not locations:
+        return None
+    return float(np.mean([loc.lat for loc in locations])), float(np.mean([loc.lon for loc in locations]))
+
+
+def download_place(place: object, network_type: str, cache: GraphCache, path: tuple) -> TransitionSystem:
+    """The street network of a named place, downloaded by osmnx (with osmnx's HTTP cache).
+
+    osmnx's cache lives in ``<cache dir>/osmnx``, so a place downloaded once
+    loads offline later.  Without a network the request fails within
+    :data:`REQUEST_TIMEOUT` seconds with an :class:`EnvironmentLoadError`.
+    """
+    if not isinstance(place, str) or not place.strip():
+        raise ProblemError(f"place must be a place name like 'Vaduz, Liechtenstein', got {place!r}", path=path)
+    import osmnx
+    import requests
+
+    from tlplan.env.graphml import ts_from_networkx
+
+    with _osmnx_settings(cache):
+        try:
+            graph = osmnx.graph_from_place(place, network_type=network_type, simplify=True, retain_all=False)
+        except (requests.ConnectionError, requests.Timeout) as exc:
+            raise EnvironmentLoadError(
+                f"could not reach OpenStreetMap to download {place!r} (offline?); use `file:` with a local extract"
+            ) from exc
+        except (osmnx._errors.InsufficientResponseError, osmnx._errors.ResponseStatusCodeError, ValueError, TypeError) as exc:
+            raise EnvironmentLoadError(f"OpenStreetMap has no usable '{network_type}' network for {place!r}: {exc}") from exc
+    ts = strong_part(ts_from_networkx(graph, "length", source=f"place:{place}"))
+    ts.kind = "osm"
+    ts.meta.update(crs="EPSG:4326", network_type=network_type)
+    return ts
+
+
+@contextlib.contextmanager
+def _osmnx_settings(cache: GraphCache) -> Iterator[None]:
+    """osmnx's HTTP cache under ours and a short timeout, restored afterwards."""
+    import osmnx
+
+    names = ("use_cache", "cache_folder", "requests_timeout")
+    saved = {name: getattr(osmnx.settings, name) for name in names}
+    osmnx.settings.use_cache = True
+    osmnx.settings.cache_folder = str(cache.directory / "osmnx")
+    osmnx.settings.requests_timeout = REQUEST_TIMEOUT
+    try:
+        yield
+    finally:
+        for name, value in saved.items():
+            setattr(osmnx.settings, name, value)
