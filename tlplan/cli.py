@@ -127,3 +127,31 @@ def verify(problem_file, solution_file, cache_dir, quiet):
     from tlplan.commands import verify_command
 
     sys.exit(verify_command(problem_file, solution_file, cache_dir, quiet))
+
+
+@main.command()
+@click.option("--output", type=click.Path(dir_okay=False, path_type=Path), default=None,
+              help="Write the Markdown report here (make bench: docs/benchmarks.md); else stdout.")
+@click.option("--workdir", type=click.Path(file_okay=False, path_type=Path), default=None,
+              help="Where the synthetic graph, problems and caches go (default: the tlplan cache dir).")
+@click.option("--seed", type=int, default=1, show_default=True, help="Seed of the synthetic graph and labels.")
+@click.option("--workload", "names", multiple=True,
+              type=click.Choice(["phi1", "phi1-relax", "phi2", "phi2-relax", "phi3", "phi3-relax"]),
+              help="Run only these workloads (repeatable; default all six).")
+@click.option("--city/--no-city", default=True, show_default=True, help="Also run the tasks on Liechtenstein.")
+@click.option("--sweep/--no-sweep", default=True, show_default=True,
+              help="Choose the paper heuristic's gammas by a sweep, as the paper did (else its own gammas).")
+@click.option("--time-limit", type=click.FloatRange(min=1), default=300, show_default=True,
+              help="Search time limit of each run, seconds.")
+@user_errors
+def bench(output, workdir, seed, names, city, sweep, time_limit):
+    """Measure the paper's Table I workloads with every engine and heuristic."""
+    from rich.console import Console
+
+    from tlplan.bench import run_bench
+
+    console = Console(stderr=True)
+    text = run_bench(output, workdir, seed, list(names) or None, city, sweep, time_limit,
+                     progress=lambda msg: console.log(msg))
+    if output is None:
+        click.echo(text, nl=False)

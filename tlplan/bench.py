@@ -1,0 +1,241 @@
+"""``tlplan bench``: the paper's Table I workloads, measured side by side.
+
+Every measurement is a whole ``tlplan solve`` process (so peak memory and load
+time are those a user sees), run one after another on this machine.  The
+results are written as a Markdown report next to the paper's own numbers.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import platform
+import subprocess
+import sys
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import yaml
+
+from tlplan.env.cache import default_cache_dir
+
+PHI1 = "F (groceries & F (fuel & F bakery))"
+PHI2 = "(F lunch & F (groceries | coffee) & F bakery) | (F fuel & F (breakfast & F bookstore))"
+PHI3 = ("F lunch & F (groceries & F coffee) & F bakery & F (fuel & F (breakfast & F bookstore))"
+        " & (!rest U bakery)")
+RELAX1 = [{"from": "fuel", "to": "rest", "cost": 5}]
+RELAX23 = [{"from": "bakery", "to": "mall", "cost": 5}, {"from": "coffee", "to": "lunch", "cost": 3}]
+#: gamma values swept to choose the paper heuristic's best and faster scale, as the paper did.
+GAMMA_SWEEP = (10, 30, 100, 300, 1000, 3000, 10000, 30000)
+#: The paper's city graph size (Table I): nodes and arcs of the synthetic stand-in.
+CITY_NODES, CITY_ARCS = 378_040, 1_131_664
+
+
+@dataclass(frozen=True)
+class Workload:
+    """One row group of Table I: a task, its relaxations and its labelled locations."""
+
+    name: str
+    formula: str
+    relaxations: list
+    present: tuple  # propositions placed in the environment (substituted ones absent)
+    locations: int  # how many labelled locations (Table I's |AP| column)
+    paper_gammas: tuple
+    city_problem: str  # the same task on Liechtenstein, in problems/
+
+    def counts(self) -> dict[str, int]:
+        """Locations per proposition: one each, the remainder round-robin."""
+        counts = {p: 1 for p in self.present}
+        for k in range(self.locations - len(self.present)):
+            counts[self.present[k % len(self.present)]] += 1
+        return counts
+
+
+WORKLOADS = (
+    Workload("phi1", PHI1, [], ("groceries", "fuel", "bakery"), 3, (27000,), "city-phi1.yaml"),
+    Workload("phi1-relax", PHI1, RELAX1, ("groceries", "rest", "bakery"), 4, (27000,), "city-phi1-relax.yaml"),
+    Workload("phi2", PHI2, [], ("lunch", "groceries", "coffee", "bakery", "fuel", "breakfast", "bookstore"),
+             7, (500, 800), "city-phi2.yaml"),
+    Workload("phi2-relax", PHI2, RELAX23, ("lunch", "groceries", "fuel", "breakfast", "bookstore", "mall"),
+             9, (500, 800), "city-phi2-relax.yaml"),
+    Workload("phi3", PHI3, [], ("lunch", "groceries", "coffee", "bakery", "fuel", "breakfast", "bookstore", "rest"),
+             8, (2000, 5000), "city-phi3.yaml"),
+    Workload("phi3-relax", PHI3, RELAX23,
+             ("lunch", "groceries", "fuel", "breakfast", "bookstore", "rest", "mall"), 9, (2000, 5000),
+             "city-phi3-relax.yaml"),
+)
+
+#: The paper's Table I (Python 3.9, i9 desktop, NYC graph): runtime s, nodes searched, cost.
+PAPER_TABLE = {
+    "phi1": {"h0": (8.34, 689193, 43151.37), 27000: (3.83, 326860, 43151.37)},
+    "phi1-relax": {"h0": (147, 844181, 67546), 27000: (114, 649860, 67546)},
+    "phi2": {"h0": (28, 1643956, 28996), 500: (10.8, 669695, 28996), 800: (6.58, 460877, 33654)},
+    "phi2-relax": {"h0": (233.8, 1364344, 22746.3), 500: (68.3, 611298, 22766.5), 800: (44.98, 422999, 29973.8)},
+    "phi3": {"h0": (237.17, 13941839, 81844), 2000: (53.04, 3757966, 81850), 5000: (16.87, 1216287, 84446)},
+    "phi3-relax": {"h0": (2957.40, 20333049, 78199), 2000: (520.96, 4493701, 94626.48),
+                   5000: (269.6, 2507799, 94626.48)},
+}
+
+
+@dataclass
+class Run:
+    """One measured ``tlplan solve`` process."""
+
+    workload: str
+    graph: str
+    method: str
+    heuristic: str
+    engine: str
+    gamma: float | None
+    doc: dict = field(default_factory=dict)
+    wall_s: float = math.nan
+    error: str | None = None
+
+    @property
+    def cost(self) -> float | None:
+        cost = self.doc.get("cost")
+        return cost["total"] if cost else None
+
+    def stat(self, key: str):
+        return self.doc.get("stats", {}).get(key)
+
+
+def synthetic_graph(workdir: Path, seed: int) -> tuple[Path, Path]:
+    """The 378,040-node DIMACS stand-in for the paper's city graph, generated once."""
+    from tlplan.env.dimacs import write_dimacs
+    from tlplan.env.synthetic import road_network
+
+    gr, co = workdir / f"city-{seed}.gr", workdir / f"city-{seed}.co"
+    if not (gr.exists() and co.exists()):
+        write_dimacs(road_network(CITY_NODES, CITY_ARCS, seed=seed), gr, co,
+                     comment=f"tlplan synthetic road network, seed {seed}")
+    return gr, co
+
+
+def synthetic_problem(workload: Workload, gr: Path, co: Path, workdir: Path, seed: int) -> Path:
+    """A problem file for ``workload`` on the synthetic graph, labels placed at random from ``seed``."""
+    problem = {
+        "name": f"{workload.name}-synthetic",
+        "environment": {
+            "dimacs": {"graph": str(gr), "coordinates": str(co)},
+            "random_labels": {"seed": seed, "counts": workload.counts()},
+            "start": 1,
+        },
+        "formula": workload.formula,
+        "lambda": 1.0,
+        "gamma": workload.paper_gammas[0],
+    }
+    if workload.relaxations:
+        problem["relaxations"] = workload.relaxations
+    path = workdir / f"{workload.name}.yaml"
+    path.write_text(yaml.safe_dump(problem, sort_keys=False))
+    return path
+
+
+def run_solve(problem: Path, heuristic: str, engine: str, gamma: float | None, cache_dir: Path,
+              time_limit: float) -> tuple[dict, float, str | None]:
+    """One ``tlplan solve`` process; returns its JSON document, wall time and error text."""
+    cmd = [sys.executable, "-m", "tlplan.cli", "solve", str(problem), "-q", "--heuristic", heuristic,
+           "--engine", engine, "--cache-dir", str(cache_dir), "--time-limit", str(time_limit)]
+    if gamma is not None:
+        cmd += ["--gamma", str(gamma)]
+    t0 = time.perf_counter()
+    proc = subprocess.run(cmd, capture_output=True, text=True, timeout=time_limit + 600)
+    wall = time.perf_counter() - t0
+    if proc.returncode not in (0, 3, 4):
+        return {}, wall, proc.stderr.strip().splitlines()[-1] if proc.stderr.strip() else f"exit {proc.returncode}"
+    return json.loads(proc.stdout), wall, None
+
+
+def methods(gamma_best: float | None, gamma_fast: float | None, reference_gamma: float) -> list[tuple]:
+    """(method label, heuristic, engine, gamma) of the runs of one workload besides h0."""
+    rows = [("admissible (default)", "admissible", "kernel", None)]
+    for label, gamma in (("paper, best gamma", gamma_best), ("paper, faster gamma", gamma_fast)):
+        if gamma is not None:
+            rows.append((f"{label} = {gamma:g}", "paper", "kernel", gamma))
+    rows.append((f"reference engine, paper gamma = {reference_gamma:g}", "paper", "reference", reference_gamma))
+    return rows
+
+
+def choose_gammas(sweep: list[Run], optimal_cost: float) -> tuple[float | None, float | None]:
+    """The paper's choice: the largest gamma still optimal, and the next (faster) one."""
+    optimal = [r.gamma for r in sweep if r.cost is not None and _same(r.cost, optimal_cost)]
+    best = max(optimal) if optimal else None
+    faster = [r.gamma for r in sweep if best is not None and r.gamma > best and r.cost is not None]
+    return best, (min(faster) if faster else None)
+
+
+def _same(a: float, b: float) -> bool:
+    return abs(a - b) <= 1e-9 * max(1.0, abs(b))
+
+
+def bench_workload(workload: Workload, graph: str, problem: Path, cache_dir: Path, time_limit: float,
+                   sweep: bool, progress) -> list[Run]:
+    """All runs of one workload on one graph."""
+    def measure(method, heuristic, engine, gamma):
+        progress(f"{graph} {workload.name}: {method}")
+        doc, wall, error = run_solve(problem, heuristic, engine, gamma, cache_dir, time_limit)
+        return Run(workload.name, graph, method, heuristic, engine, gamma, doc, wall, error)
+
+    h0 = measure("h0", "zero", "kernel", None)
+    best, fast = workload.paper_gammas[0], (workload.paper_gammas[1:] or (None,))[0]
+    if sweep and h0.cost is not None:
+        swept = [measure(f"sweep gamma = {g:g}", "paper", "kernel", g) for g in GAMMA_SWEEP]
+        best, fast = choose_gammas(swept, h0.cost)
+    default, *others = [measure(*m) for m in methods(best, fast, workload.paper_gammas[0])]
+    return [default, h0, *others]
+
+
+def warm_supermarket(cache_dir: Path) -> float:
+    """Wall time of a warm ``tlplan solve problems/supermarket.yaml`` (JIT cache present)."""
+    problem = Path(__file__).resolve().parent.parent / "problems" / "supermarket.yaml"
+    cmd = [sys.executable, "-m", "tlplan.cli", "solve", str(problem), "-q", "--cache-dir", str(cache_dir)]
+    subprocess.run(cmd, capture_output=True, check=False)
+    t0 = time.perf_counter()
+    subprocess.run(cmd, capture_output=True, check=False)
+    return time.perf_counter() - t0
+
+
+def run_bench(output: Path | None, workdir: Path | None, seed: int, names: list[str] | None,
+              city: bool, sweep: bool, time_limit: float, progress=lambda text: None) -> str:
+    """Run the benchmark and return (and write) the Markdown report."""
+    from tlplan.report.bench import report
+
+    workdir = Path(workdir or default_cache_dir() / "bench")
+    workdir.mkdir(parents=True, exist_ok=True)
+    cache_dir = workdir / "cache"
+    chosen = [w for w in WORKLOADS if names is None or w.name in names]
+    progress("generating the synthetic 378,040-node graph")
+    gr, co = synthetic_graph(workdir, seed)
+    runs: list[Run] = []
+    for w in chosen:
+        runs += bench_workload(w, "synthetic", synthetic_problem(w, gr, co, workdir, seed), cache_dir,
+                               time_limit, sweep, progress)
+    problems_dir = Path(__file__).resolve().parent.parent / "problems"
+    if city:
+        for w in chosen:
+            runs += bench_workload(w, "liechtenstein", problems_dir / w.city_problem, cache_dir, time_limit,
+                                   False, progress)
+    progress("warm start of problems/supermarket.yaml")
+    warm = warm_supermarket(cache_dir)
+    command = "tlplan bench " + " ".join(sys.argv[2:]) if sys.argv[1:2] == ["bench"] else "tlplan bench"
+    text = report(runs, warm, command=command, machine=_machine(), seed=seed)
+    if output is not None:
+        from tlplan.report.output import write_atomic
+
+        write_atomic(output, text)
+    return text
+
+
+def _machine() -> str:
+    cpu = platform.processor() or platform.machine()
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                cpu = line.split(":", 1)[1].strip()
+                break
+    except OSError:
+        pass
+    return f"{cpu}, {os.cpu_count()} cores, Python {platform.python_version()}"
