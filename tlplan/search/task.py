@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Iterator
 
 import numpy as np
 
@@ -39,6 +40,36 @@ class ProductTask:
     @property
     def start(self) -> int:
         return self.ts.start
+
+    @property
+    def n_states(self) -> int:
+        return self.tables.n_states
+
+    def is_goal(self, q: int) -> bool:
+        """Whether PA state ``q`` is accepting."""
+        return bool(self.tables.accepting[q])
+
+    def initial_states(self) -> Iterator[tuple[int, int, float, int]]:
+        """``(x, q, g, edge)`` for each initial product state, in PA-row order."""
+        dst, weight, edge = self.tables.step(self.tables.initial, int(self.node_letter[self.start]))
+        for q, w, e in zip(dst.tolist(), weight.tolist(), edge.tolist()):
+            yield self.start, q, self.lam * w, e
+
+    def successors(self, x: int, q: int) -> Iterator[tuple[int, int, float, int, bool]]:
+        """``(x', q', cost, edge, epsilon)`` for each move out of ``(x, q)``.
+
+        The order is the one every engine uses, so that ties resolve alike:
+        waiting at ``x`` first, then the TS arcs of ``x`` in CSR order (each
+        with its PA moves in row order), then the deletion moves.
+        """
+        heads, lengths = self.ts.neighbours(x)
+        for x2, w_ts in zip([x, *heads.tolist()], [0.0, *lengths.tolist()]):
+            dst, weight, edge = self.tables.step(q, int(self.node_letter[x2]))
+            for q2, w, e in zip(dst.tolist(), weight.tolist(), edge.tolist()):
+                yield x2, q2, w_ts + self.lam * w, e, False
+        dst, weight, edge = self.tables.eps(q)
+        for q2, w, e in zip(dst.tolist(), weight.tolist(), edge.tolist()):
+            yield x, q2, self.lam * w, e, True
 
 
 @dataclass

@@ -1,0 +1,59 @@
+"""An array binary heap for compiled code, ordered by the key triple ``(a, b, c)``.
+
+The open list uses ``(f, -g, insertion counter)``; Dijkstra uses
+``(distance, 0, 0)``.  Callers own the arrays and make room before pushing.
+"""
+
+from __future__ import annotations
+
+from numba import njit
+
+
+@njit(cache=True)
+def _before(ka, kb, kc, i, j):
+    if ka[i] != ka[j]:
+        return ka[i] < ka[j]
+    if kb[i] != kb[j]:
+        return kb[i] < kb[j]
+    return kc[i] < kc[j]
+
+
+@njit(cache=True)
+def _swap(ka, kb, kc, val, i, j):
+    ka[i], ka[j] = ka[j], ka[i]
+    kb[i], kb[j] = kb[j], kb[i]
+    kc[i], kc[j] = kc[j], kc[i]
+    val[i], val[j] = val[j], val[i]
+
+
+@njit(cache=True)
+def heap_push(ka, kb, kc, val, size, a, b, c, v):
+    """Insert ``v`` with key ``(a, b, c)`` into a heap of ``size`` items; returns the new size."""
+    i = size
+    ka[i], kb[i], kc[i], val[i] = a, b, c, v
+    while i > 0:
+        parent = (i - 1) >> 1
+        if not _before(ka, kb, kc, i, parent):
+            break
+        _swap(ka, kb, kc, val, i, parent)
+        i = parent
+    return size + 1
+
+
+@njit(cache=True)
+def heap_pop(ka, kb, kc, val, size):
+    """Remove the smallest item (read it at index 0 first); returns the new size."""
+    size -= 1
+    _swap(ka, kb, kc, val, 0, size)
+    i = 0
+    while True:
+        child = 2 * i + 1
+        if child >= size:
+            break
+        if child + 1 < size and _before(ka, kb, kc, child + 1, child):
+            child += 1
+        if not _before(ka, kb, kc, child, i):
+            break
+        _swap(ka, kb, kc, val, i, child)
+        i = child
+    return size

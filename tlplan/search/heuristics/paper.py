@@ -1,0 +1,62 @@
+"""The paper's heuristic (eq. 3): ``h(x, q) = gamma * d_min(q)``.
+
+``d_min(q)`` is the fewest PA transitions from ``q`` to acceptance.  One PA
+transition may cost nothing (a zero-penalty move while waiting), so for any
+``gamma > 0`` this overestimates: fast, but not optimal.
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+from scipy.sparse import csr_matrix
+from scipy.sparse.csgraph import dijkstra
+
+from tlplan.relax.tables import LetterTables
+from tlplan.search.heuristics.table import HeuristicTable
+from tlplan.search.task import ProductTask
+
+#: The paper tuned gamma per instance (15 on 20x20 grids, 4 on 50x50); 10 sits between.
+DEFAULT_GAMMA = 10.0
+
+
+def build(task: ProductTask, gamma: float | None = None, d_min: np.ndarray | None = None) -> HeuristicTable:
+    """``gamma * d_min`` as a heuristic table.
+
+    Parameters
+    ----------
+    task : ProductTask
+    gamma : float, optional
+        Scale; :data:`DEFAULT_GAMMA` when omitted.
+    d_min : ndarray, shape (n_states,), optional
+        Fewest PA transitions to acceptance (``inf`` if none), as the relax
+        layer computes it; else computed from ``task.tables`` with only the
+        environment's letters.
+    """
+    t0 = time.perf_counter()
+    gamma = DEFAULT_GAMMA if gamma is None else float(gamma)
+    if gamma < 0:
+        raise ValueError(f"gamma must be >= 0, got {gamma}")
+    d = d_min_from_tables(task.tables) if d_min is None else np.asarray(d_min, dtype=np.float64)
+    if d.shape != (task.n_states,):
+        raise ValueError(f"d_min has shape {d.shape}, expected ({task.n_states},)")
+    # gamma * inf stays inf (prune), but 0 * inf would be nan.
+    c0 = np.where(np.isinf(d), np.inf, gamma * d)
+    return HeuristicTable.constant(
+        "paper", c0, task.ts.n_nodes, admissible=gamma == 0, consistent=gamma == 0,
+        precompute_s=time.perf_counter() - t0, extra={"gamma": gamma},
+    )
+
+
+def d_min_from_tables(tables: LetterTables) -> np.ndarray:
+    """Fewest PA moves (letter or deletion) from each state to an accepting one."""
+    rows = np.repeat(np.arange(tables.n_states * tables.n_letters), np.diff(tables.step_indptr))
+    tails = np.concatenate([rows // max(tables.n_letters, 1), np.repeat(np.arange(tables.n_states), np.diff(tables.eps_indptr))])
+    heads = np.concatenate([tables.step_dst, tables.eps_dst]).astype(np.int64)
+    # Reversed graph, unit lengths: BFS from the accepting states.
+    graph = csr_matrix((np.ones(len(tails)), (heads, tails)), shape=(tables.n_states,) * 2)
+    accepting = np.flatnonzero(tables.accepting)
+    if len(accepting) == 0:
+        return np.full(tables.n_states, np.inf)
+    return dijkstra(graph, directed=True, indices=accepting, unweighted=True, min_only=True)

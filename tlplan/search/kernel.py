@@ -1,0 +1,222 @@
+"""The default engine: A* over the implicit product, compiled with numba.
+
+Everything per expanded state runs in :func:`kernel_step`: the TS as CSR
+arrays, letters as small ints, the PA as the :class:`LetterTables` arrays, the
+open list as an array binary heap keyed ``(f, -g, insertion counter)``, and the
+states touched in an open-addressing hash table (``s = x * n_states + q`` ->
+entry index) over growable entry arrays, so memory grows with the states
+touched, not with ``|X| * |Q|``.  A state whose g strictly improves after it was
+closed is re-opened, so the search stays optimal with any admissible heuristic.
+
+The kernel expands a bounded chunk and returns; the Python driver checks the
+limits between chunks (see :func:`tlplan.search.limits.run_in_chunks`).
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+from numba import njit
+
+from tlplan.search.heap import heap_pop, heap_push
+from tlplan.search.heuristics.table import HeuristicTable, evaluate
+from tlplan.search.limits import BUDGET, EXHAUSTED, FOUND, STATUS, LimitWatch, run_in_chunks
+from tlplan.search.task import ProductTask, SearchResult, Step
+
+#: Expansions per chunk: small enough to check limits every few milliseconds.
+CHUNK = 1 << 16
+#: Initial capacity (entries, heap items); arrays double as needed.
+INITIAL_CAPACITY = 1 << 12
+
+# Slots of the counters array.
+N_ENT, HEAP, COUNTER, EXPANDED, PUSHED, REOPENED, GOAL = range(7)
+# Bits of an entry's flags.
+CLOSED, EPS = 1, 2
+
+
+@njit(cache=True)
+def _slot(table, ent_state, key):
+    """The table slot holding ``key``, or the empty slot where it belongs (linear probing)."""
+    mask = len(table) - 1
+    h = np.uint64(key) * np.uint64(0x9E3779B97F4A7C15)
+    i = np.int64((h ^ (h >> np.uint64(29))) & np.uint64(mask))
+    while table[i] >= 0 and ent_state[table[i]] != key:
+        i = (i + 1) & mask
+    return i
+
+
+@njit(cache=True)
+def _double(a):
+    return np.concatenate((a, np.empty_like(a)))
+
+
+@njit(cache=True)
+def _reserve(store, extra):
+    """``store`` with room for ``extra`` more entries and heap items (load factor <= 1/2)."""
+    table, ent_state, ent_g, ent_parent, ent_edge, ent_flags, hf, hg, hc, he, cnt = store
+    need = cnt[N_ENT] + extra
+    while need > len(ent_state):
+        ent_state, ent_g, ent_parent = _double(ent_state), _double(ent_g), _double(ent_parent)
+        ent_edge, ent_flags = _double(ent_edge), _double(ent_flags)
+    if 2 * need > len(table):
+        cap = len(table)
+        while 2 * need > cap:
+            cap *= 2
+        table = np.full(cap, -1, dtype=np.int64)
+        for e in range(cnt[N_ENT]):
+            table[_slot(table, ent_state, ent_state[e])] = e
+    while cnt[HEAP] + extra > len(hf):
+        hf, hg, hc, he = _double(hf), _double(hg), _double(hc), _double(he)
+    return table, ent_state, ent_g, ent_parent, ent_edge, ent_flags, hf, hg, hc, he, cnt
+
+
+@njit(cache=True)
+def _relax(heur, store, n_states, x, q, g, parent, edge, flags):
+    """Record ``(x, q)`` reached at cost ``g`` if that is new or strictly better, and push it."""
+    table, ent_state, ent_g, ent_parent, ent_edge, ent_flags, hf, hg, hc, he, cnt = store
+    key = x * n_states + q
+    i = _slot(table, ent_state, key)
+    e = table[i]
+    if e >= 0:
+        if g >= ent_g[e]:
+            return
+        if ent_flags[e] & CLOSED:
+            cnt[REOPENED] += 1
+    h = evaluate(heur, x, q)
+    if h == np.inf:
+        return  # cannot reach acceptance
+    if e < 0:
+        e = cnt[N_ENT]
+        cnt[N_ENT] += 1
+        table[i] = e
+        ent_state[e] = key
+    ent_g[e], ent_parent[e], ent_edge[e], ent_flags[e] = g, parent, edge, flags
+    cnt[HEAP] = heap_push(hf, hg, hc, he, cnt[HEAP], g + h, -g, cnt[COUNTER], e)
+    cnt[COUNTER] += 1
+    cnt[PUSHED] += 1
+
+
+@njit(cache=True)
+def kernel_init(prob, heur, sizes, lam, store, start):
+    """Push the initial states: the PA's initial state reads the start node's letter."""
+    step_indptr, step_dst, step_weight, step_edge = prob[4], prob[5], prob[6], prob[7]
+    node_letter = prob[3]
+    n_states, n_letters, initial = sizes[0], sizes[1], sizes[4]
+    r = initial * n_letters + node_letter[start]
+    store = _reserve(store, step_indptr[r + 1] - step_indptr[r])
+    for j in range(step_indptr[r], step_indptr[r + 1]):
+        _relax(heur, store, n_states, start, step_dst[j], lam * step_weight[j], -1, step_edge[j], 0)
+    return store
+
+
+@njit(cache=True)
+def kernel_step(prob, heur, sizes, lam, store, budget):
+    """Expand at most ``budget`` states; returns ``(code, store)`` (code: FOUND, EXHAUSTED, BUDGET).
+
+    Successor order matches :meth:`ProductTask.successors`: waiting, the arcs
+    in CSR order, then the deletion moves.
+    """
+    indptr, indices, weights, node_letter = prob[0], prob[1], prob[2], prob[3]
+    step_indptr, step_dst, step_weight, step_edge = prob[4], prob[5], prob[6], prob[7]
+    eps_indptr, eps_dst, eps_weight, eps_edge, accepting = prob[8], prob[9], prob[10], prob[11], prob[12]
+    n_states, n_letters, max_step, max_eps = sizes[0], sizes[1], sizes[2], sizes[3]
+    done = 0
+    while store[10][HEAP] > 0:
+        ent_g, ent_flags, hf, hg, hc, he, cnt = store[2], store[5], store[6], store[7], store[8], store[9], store[10]
+        e = he[0]
+        g = ent_g[e]
+        if -hg[0] > g or ent_flags[e] & CLOSED:
+            cnt[HEAP] = heap_pop(hf, hg, hc, he, cnt[HEAP])  # stale entry
+            continue
+        s = store[1][e]
+        x, q = s // n_states, s % n_states
+        if accepting[q]:
+            cnt[GOAL] = e
+            return FOUND, store
+        if done == budget:
+            return BUDGET, store
+        cnt[HEAP] = heap_pop(hf, hg, hc, he, cnt[HEAP])
+        ent_flags[e] |= CLOSED
+        done += 1
+        cnt[EXPANDED] += 1
+        store = _reserve(store, (indptr[x + 1] - indptr[x] + 1) * max_step + max_eps)
+        for k in range(indptr[x] - 1, indptr[x + 1]):
+            x2, w_ts = (x, 0.0) if k < indptr[x] else (np.int64(indices[k]), weights[k])
+            r = q * n_letters + node_letter[x2]
+            for j in range(step_indptr[r], step_indptr[r + 1]):
+                _relax(heur, store, n_states, x2, step_dst[j], g + (w_ts + lam * step_weight[j]), e, step_edge[j], 0)
+        for j in range(eps_indptr[q], eps_indptr[q + 1]):
+            _relax(heur, store, n_states, x, eps_dst[j], g + lam * eps_weight[j], e, eps_edge[j], EPS)
+    return EXHAUSTED, store
+
+
+def problem_arrays(task: ProductTask) -> tuple:
+    """The task's arrays with the fixed dtypes the kernel is compiled for (one specialisation)."""
+    ts, t = task.ts, task.tables
+    i64, i32, f64 = np.int64, np.int32, np.float64
+    arrays = [(ts.indptr, i64), (ts.indices, i32), (ts.weights, f64), (task.node_letter, i32),
+              (t.step_indptr, i64), (t.step_dst, i32), (t.step_weight, f64), (t.step_edge, i32),
+              (t.eps_indptr, i64), (t.eps_dst, i32), (t.eps_weight, f64), (t.eps_edge, i32), (t.accepting, np.bool_)]
+    return tuple(np.ascontiguousarray(a, dtype=d) for a, d in arrays)
+
+
+def _sizes(task: ProductTask) -> np.ndarray:
+    t = task.tables
+    max_step = int(np.diff(t.step_indptr).max(initial=0))
+    max_eps = int(np.diff(t.eps_indptr).max(initial=0))
+    return np.array([t.n_states, t.n_letters, max_step, max_eps, t.initial], dtype=np.int64)
+
+
+def _heuristic_arrays(h: HeuristicTable) -> tuple:
+    c0, row_indptr, row_target, row_const, D = h.arrays()
+    return (np.ascontiguousarray(c0, dtype=np.float64), np.ascontiguousarray(row_indptr, dtype=np.int64),
+            np.ascontiguousarray(row_target, dtype=np.int64), np.ascontiguousarray(row_const, dtype=np.float64),
+            np.ascontiguousarray(D, dtype=np.float64))
+
+
+def _new_store(capacity: int) -> tuple:
+    return (np.full(2 * capacity, -1, dtype=np.int64), np.empty(capacity, dtype=np.int64),
+            np.empty(capacity, dtype=np.float64), np.empty(capacity, dtype=np.int64),
+            np.empty(capacity, dtype=np.int32), np.empty(capacity, dtype=np.uint8),
+            np.empty(capacity, dtype=np.float64), np.empty(capacity, dtype=np.float64),
+            np.empty(capacity, dtype=np.int64), np.empty(capacity, dtype=np.int64),
+            np.zeros(7, dtype=np.int64))
+
+
+def _path(store: tuple, n_states: int) -> list[Step]:
+    ent_state, ent_parent, ent_edge, ent_flags, cnt = store[1], store[3], store[4], store[5], store[10]
+    steps = []
+    e = int(cnt[GOAL])
+    while e >= 0:
+        x, q = divmod(int(ent_state[e]), n_states)
+        steps.append(Step(x, q, int(ent_edge[e]), bool(ent_flags[e] & EPS)))
+        e = int(ent_parent[e])
+    return steps[::-1]
+
+
+def search(task: ProductTask, h: HeuristicTable, watch: LimitWatch) -> SearchResult:
+    """A* with heuristic ``h`` on ``task``, in compiled chunks under ``watch``'s limits."""
+    t0 = time.perf_counter()
+    prob, heur, sizes, lam = problem_arrays(task), _heuristic_arrays(h), _sizes(task), float(task.lam)
+    store = kernel_init(prob, heur, sizes, lam, _new_store(INITIAL_CAPACITY), np.int64(task.start))
+
+    def step(budget: int) -> int:
+        nonlocal store
+        code, store = kernel_step(prob, heur, sizes, lam, store, np.int64(budget))
+        return code
+
+    def progress() -> tuple[int, int]:
+        return int(store[10][EXPANDED]), sum(a.nbytes for a in store) + h.nbytes
+
+    code, limit = run_in_chunks(step, progress, watch, CHUNK)
+    cnt = store[10]
+    result = SearchResult(status=STATUS[code],
+                          expanded=int(cnt[EXPANDED]), pushed=int(cnt[PUSHED]), limit=limit,
+                          runtime_s=time.perf_counter() - t0)
+    if code == FOUND:
+        result.path = _path(store, task.n_states)
+        result.cost = float(store[2][cnt[GOAL]])
+    result.extra.update(optimal=h.admissible, reopened=int(cnt[REOPENED]), states_stored=int(cnt[N_ENT]),
+                        memory_mb=progress()[1] / 1e6)
+    return result

@@ -1,0 +1,94 @@
+"""Search limits and the watch that engines consult between chunks of work."""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+from typing import Callable
+
+import psutil
+
+
+#: What one chunk of search reports (the kernel returns the same codes).
+BUDGET, FOUND, EXHAUSTED = 0, 1, 2
+#: The :class:`SearchResult` status of a final code.
+STATUS = {FOUND: "found", EXHAUSTED: "infeasible", BUDGET: "limit"}
+
+
+@dataclass
+class Limits:
+    """When to give up (``None`` = no limit).
+
+    Attributes
+    ----------
+    time_s : float, optional
+        Wall-clock seconds of search (heuristic precomputation included).
+    max_expanded : int, optional
+        Expansions.
+    memory_mb : float, optional
+        Megabytes of search memory: the larger of the engine's own arrays and
+        the growth of the process's resident set since the search began.
+    """
+
+    time_s: float | None = None
+    max_expanded: int | None = None
+    memory_mb: float | None = None
+
+
+class LimitWatch:
+    """Tells an engine which limit, if any, it has reached.
+
+    Parameters
+    ----------
+    limits : Limits
+    started : float
+        ``time.perf_counter()`` when the work counted against ``time_s`` began.
+    """
+
+    def __init__(self, limits: Limits, started: float):
+        self.limits = limits
+        self.started = started
+        self._process = psutil.Process()
+        self._rss0 = self._process.memory_info().rss
+
+    def budget(self, expanded: int, chunk: int) -> int:
+        """How many expansions the next chunk may do (at most ``chunk``)."""
+        if self.limits.max_expanded is None:
+            return chunk
+        return max(0, min(chunk, self.limits.max_expanded - expanded))
+
+    def reached(self, expanded: int, nbytes: int) -> str | None:
+        """``"expanded"``, ``"time"`` or ``"memory"`` once that limit is reached, else ``None``."""
+        lim = self.limits
+        if lim.max_expanded is not None and expanded >= lim.max_expanded:
+            return "expanded"
+        if lim.time_s is not None and time.perf_counter() - self.started >= lim.time_s:
+            return "time"
+        if lim.memory_mb is not None:
+            used = max(nbytes, self._process.memory_info().rss - self._rss0)
+            if used > lim.memory_mb * 1e6:
+                return "memory"
+        return None
+
+
+def run_in_chunks(step: Callable[[int], int], progress: Callable[[], tuple[int, int]],
+                  watch: LimitWatch, chunk: int) -> tuple[int, str | None]:
+    """Call ``step(budget)`` until it finds a goal, runs dry, or a limit is reached.
+
+    ``step`` expands at most ``budget`` states and returns :data:`FOUND`,
+    :data:`EXHAUSTED` or :data:`BUDGET`; ``progress()`` gives ``(expanded,
+    nbytes)`` so far.  Returns the last code and the limit reached (``None``,
+    a :class:`LimitWatch` name, or ``"interrupt"`` after Ctrl-C: the chunk
+    in flight finishes first, so the statistics stay coherent).
+    """
+    while True:
+        expanded, nbytes = progress()
+        limit = watch.reached(expanded, nbytes)
+        if limit is not None:
+            return BUDGET, limit
+        try:
+            code = step(watch.budget(expanded, chunk))
+        except KeyboardInterrupt:
+            return BUDGET, "interrupt"
+        if code != BUDGET:
+            return code, None
