@@ -1,0 +1,408 @@
+"""scLTL -> DFA, by formula progression with symbolic guards.
+
+A state of the automaton is a *residual*: what the rest of the word must
+satisfy.  Residuals are positive Boolean combinations of "closure elements"
+(propositions, ``X g``, ``F g``, ``g U h``, ``g M h`` in canonical negation
+normal form) kept as an antichain of conjunctions (a DNF with absorption),
+which is a canonical form of a monotone function, so progression always
+reaches finitely many residuals.
+
+The successors of a residual are computed without enumerating letters: each
+element progresses into a *partition* ``{successor residual: BDD guard}``
+(the letters sending it to that residual; the letters sending it to false are
+left out), and partitions combine under ``&`` / ``|`` by pairing cells and
+intersecting guards.  Progression, finite traces with strong next::
+
+    prog(a) = a in letter            prog(X f) = f
+    prog(F f) = prog(f) | F f        prog(f U g) = prog(g) | prog(f) & (f U g)
+    prog(f M g) = prog(f) & prog(g) | prog(g) & (f M g)
+
+The residual ``true`` is accepting and absorbing.  The automaton is then
+trimmed and minimised (:meth:`tlplan.logic.dfa.DFA.minimise`).
+
+Examples
+--------
+>>> dfa = translate("F bread_s & F ice_cream_s")
+>>> dfa.n_states, sorted(dfa.accepting)
+(4, [3])
+>>> dfa.accepts([{"bread_s"}, set(), {"ice_cream_s"}])
+True
+"""
+
+from __future__ import annotations
+
+from typing import Union
+
+from tlplan.errors import TlplanError
+from tlplan.logic.bdd import BDD, FALSE, TRUE
+from tlplan.logic.dfa import DFA
+from tlplan.logic.formula import Atom, Binary, Const, Formula, Unary, check_cosafe, parse, to_text
+
+# A residual: a set of conjunctions (frozensets of element ids); the empty set
+# is false, the set holding the empty conjunction is true.
+Residual = frozenset
+RES_TRUE: Residual = frozenset({frozenset()})
+RES_FALSE: Residual = frozenset()
+Partition = dict  # Residual -> BDD guard, cells with the false residual left out
+
+T_TRUE, T_FALSE = 0, 1  # term ids of the constants
+
+
+def translate(formula: Union[str, Formula], backend: str = "native") -> DFA:
+    """Translate a syntactically co-safe formula into a minimal trimmed DFA.
+
+    Parameters
+    ----------
+    formula : str or Formula
+        Spot syntax (see :mod:`tlplan.logic.formula`) or a parsed formula.
+    backend : {"native", "spot"}
+        ``"spot"`` delegates to Spot's Python bindings when installed.
+
+    Raises
+    ------
+    FormulaSyntaxError, NotCoSafeError
+        For a bad formula.
+    TlplanError
+        For an unknown backend, or ``"spot"`` without Spot.
+    """
+    text = formula if isinstance(formula, str) else to_text(formula)
+    nnf = check_cosafe(parse(text), text)
+    if backend == "native":
+        return _Progression(nnf).dfa()
+    if backend == "spot":
+        return _translate_with_spot(text)
+    raise TlplanError(f"unknown translation backend {backend!r} (expected 'native' or 'spot')")
+
+
+def _translate_with_spot(text: str) -> DFA:
+    """Spot's LTLf translation, handed over through HOA.
+
+    ``from_ltlf`` encodes finite-trace semantics (strong X) with an ``alive``
+    proposition; a deterministic Büchi automaton of that is made a finite
+    automaton by ``to_finite``, whose Büchi marks mean "the word may end here".
+    Reading it back (:func:`tlplan.logic.hoa.dfa_from_hoa`) makes accepting
+    states absorbing, which gives the good-prefix language, then minimises.
+    """
+    try:
+        import spot
+    except ImportError as exc:
+        raise TlplanError(
+            "the 'spot' backend needs Spot's Python bindings (import spot failed); "
+            "install Spot (https://spot.lre.epita.fr/) or use the 'native' backend"
+        ) from exc
+    from tlplan.logic.hoa import dfa_from_hoa
+
+    ltl = spot.from_ltlf(spot.formula(text))
+    automaton = spot.to_finite(spot.translate(ltl, "buchi", "deterministic", "sbacc"))
+    return dfa_from_hoa(automaton.to_str("hoa"))
+
+
+class _Progression:
+    """Interned NNF terms, their partitions, and the exploration of residuals."""
+
+    def __init__(self, nnf: Formula):
+        self.bdd = BDD()
+        self.ap: list[str] = []
+        self.keys: list[tuple] = [("const", True), ("const", False)]
+        self.ids: dict[tuple, int] = {k: i for i, k in enumerate(self.keys)}
+        self.root = self.term(nnf)
+        self._term_partitions: dict[int, Partition] = {}
+        self._conj_partitions: dict[tuple, Partition] = {}
+        self._residual_of: dict[int, Residual] = {}
+        self._simplified: dict[Residual, Residual] = {}
+        self._implies: dict[tuple[int, int], bool] = {}
+
+    # -- interning ---------------------------------------------------------
+
+    def term(self, f: Formula) -> int:
+        """The id of the canonical term of an NNF formula."""
+        if isinstance(f, Const):
+            return T_TRUE if f.value else T_FALSE
+        if isinstance(f, Atom):
+            return self.literal(f.name, True)
+        if isinstance(f, Unary):
+            if f.op == "!":
+                return self.literal(f.arg.name, False)
+            return self.unary(f.op, self.term(f.arg))
+        left, right = self.term(f.left), self.term(f.right)
+        if f.op in ("&", "|"):
+            return self.junction(f.op, (left, right))
+        return self.until(left, right) if f.op == "U" else self.strong_release(left, right)
+
+    def intern(self, key: tuple) -> int:
+        i = self.ids.get(key)
+        if i is None:
+            i = self.ids[key] = len(self.keys)
+            self.keys.append(key)
+        return i
+
+    def literal(self, name: str, positive: bool) -> int:
+        if name not in self.ap:
+            self.ap.append(name)  # BDD order = order of first appearance, as in Spot
+            self.bdd.declare(name)
+        return self.intern(("lit", name, positive))
+
+    def unary(self, op: str, arg: int) -> int:
+        if arg == T_FALSE or op == "F" and arg == T_TRUE:
+            return arg  # X false = F false = false; F true = true (traces are non-empty)
+        return self.intern((op, arg))
+
+    def until(self, left: int, right: int) -> int:
+        if right in (T_TRUE, T_FALSE) or left == T_FALSE:
+            return right
+        return self.unary("F", right) if left == T_TRUE else self.intern(("U", left, right))
+
+    def strong_release(self, left: int, right: int) -> int:
+        # f M g = g U (f & g)
+        if right == T_FALSE or left == T_FALSE:
+            return T_FALSE
+        if left == T_TRUE:
+            return right
+        return self.unary("F", left) if right == T_TRUE else self.intern(("M", left, right))
+
+    def junction(self, op: str, parts: tuple[int, ...]) -> int:
+        """Flattened, sorted, deduplicated ``&`` / ``|``; absorbs constants and ``p`` with ``!p``."""
+        unit, zero = (T_TRUE, T_FALSE) if op == "&" else (T_FALSE, T_TRUE)
+        flat: set[int] = set()
+        for p in parts:
+            key = self.keys[p]
+            flat.update(key[1] if key[0] == op else (p,))
+        flat.discard(unit)
+        if zero in flat or any(self._complement(p) in flat for p in flat):
+            return zero
+        if len(flat) <= 1:
+            return flat.pop() if flat else unit
+        return self.intern((op, tuple(sorted(flat))))
+
+    def _complement(self, p: int) -> int | None:
+        key = self.keys[p]
+        return self.ids.get(("lit", key[1], not key[2])) if key[0] == "lit" else None
+
+    # -- residuals ---------------------------------------------------------
+
+    def residual(self, t: int) -> Residual:
+        """The residual (DNF over elements) of term ``t``."""
+        r = self._residual_of.get(t)
+        if r is None:
+            key = self.keys[t]
+            if key[0] == "const":
+                r = RES_TRUE if key[1] else RES_FALSE
+            elif key[0] in ("&", "|"):
+                combine = _res_and if key[0] == "&" else _res_or
+                r = RES_TRUE if key[0] == "&" else RES_FALSE
+                for part in key[1]:
+                    r = combine(r, self.residual(part))
+            else:
+                r = frozenset({frozenset({t})})
+            self._residual_of[t] = r
+        return r
+
+    def simplified(self, residual: Residual) -> Residual:
+        """``residual`` without the conjuncts and disjuncts that others make redundant.
+
+        Progression piles up disjuncts such as ``F b | F (a & F b)``; the
+        second implies the first, so it goes (and in a conjunction the
+        implied conjunct goes).  Removal is greedy in a fixed order and only
+        ever against a part still present, so something always remains.
+        """
+        r = self._simplified.get(residual)
+        if r is None:
+            conjs = [self._drop_implied(sorted(c), self.term_implies) for c in sorted(residual, key=sorted)]
+            kept = self._drop_implied(conjs, lambda weak, strong: self._conj_implies(strong, weak))
+            r = self._simplified[residual] = frozenset(frozenset(c) for c in kept)
+        return r
+
+    @staticmethod
+    def _drop_implied(parts: list, implies) -> list:
+        """Remove each part that ``implies(other, part)`` for another remaining part."""
+        kept = list(parts)
+        for part in parts:
+            if any(o is not part and implies(o, part) for o in kept):
+                kept.remove(part)
+        return kept
+
+    def _conj_implies(self, c1: list[int], c2: list[int]) -> bool:
+        return all(any(self.term_implies(e1, e2) for e1 in c1) for e2 in c2)
+
+    def term_implies(self, t1: int, t2: int) -> bool:
+        """A sound (incomplete) syntactic test of ``t1 -> t2``."""
+        if t1 == t2 or t1 == T_FALSE or t2 == T_TRUE:
+            return True
+        key = (t1, t2)
+        r = self._implies.get(key)
+        if r is None:
+            r = self._implies[key] = self._decide_implies(t1, t2)
+        return r
+
+    def _decide_implies(self, t1: int, t2: int) -> bool:
+        k1, k2 = self.keys[t1], self.keys[t2]
+        if k2[0] == "&":
+            return all(self.term_implies(t1, c) for c in k2[1])
+        if k1[0] == "|":
+            return all(self.term_implies(c, t2) for c in k1[1])
+        if k1[0] == "&" and any(self.term_implies(c, t2) for c in k1[1]):
+            return True
+        if k2[0] == "|" and any(self.term_implies(t1, c) for c in k2[1]):
+            return True
+        if k2[0] == "F":
+            if k1[0] == "lit":
+                return self.term_implies(t1, k2[1])
+            return any(self.term_implies(g, k2[1]) or self.term_implies(g, t2) for g in self._eventually(t1))
+        return k1[0] == k2[0] == "X" and self.term_implies(k1[1], k2[1])
+
+    def _eventually(self, t: int) -> tuple[int, ...]:
+        """Terms that hold at some position when element ``t`` holds now."""
+        key = self.keys[t]
+        return {"X": key[1:2], "F": key[1:2], "U": key[2:3], "M": key[1:3]}.get(key[0], ())
+
+    # -- partitions --------------------------------------------------------
+
+    def partition(self, t: int) -> Partition:
+        """The letters sending term ``t`` to each successor residual."""
+        p = self._term_partitions.get(t)
+        if p is None:
+            p = self._term_partitions[t] = self._partition_of(t)
+        return p
+
+    def _partition_of(self, t: int) -> Partition:
+        key = self.keys[t]
+        kind = key[0]
+        if kind == "const":
+            return {RES_TRUE: TRUE} if key[1] else {}
+        if kind == "lit":
+            return {RES_TRUE: self.bdd.literal(key[1], key[2])}
+        if kind == "X":
+            return {self.residual(key[1]): TRUE}
+        if kind in ("&", "|"):
+            combine = self.and_partitions if kind == "&" else self.or_partitions
+            parts = [self.partition(c) for c in key[1]]
+            result = parts[0]
+            for p in parts[1:]:
+                result = combine(result, p)
+            return result
+        stay = {self.residual(t): TRUE}
+        if kind == "F":
+            return self.or_partitions(self.partition(key[1]), stay)
+        left, right = self.partition(key[1]), self.partition(key[2])
+        if kind == "U":
+            return self.or_partitions(right, self.and_partitions(left, stay))
+        return self.or_partitions(self.and_partitions(left, right), self.and_partitions(right, stay))
+
+    def and_partitions(self, p: Partition, q: Partition) -> Partition:
+        return self._pair(p, q, _res_and)
+
+    def or_partitions(self, p: Partition, q: Partition) -> Partition:
+        if not p or not q:
+            return p or q
+        # A letter sends the disjunction to false only if it sends both sides
+        # there, so the false cells take part in the pairing.
+        return self._pair(self._with_false_cell(p), self._with_false_cell(q), _res_or)
+
+    def _with_false_cell(self, p: Partition) -> Partition:
+        rest = self.bdd.apply_not(self.bdd.disjoin(p.values()))
+        return {**p, RES_FALSE: rest} if rest != FALSE else p
+
+    def _pair(self, p: Partition, q: Partition, combine) -> Partition:
+        out: Partition = {}
+        and_, or_ = self.bdd.apply_and, self.bdd.apply_or
+        for r1, g1 in p.items():
+            for r2, g2 in q.items():
+                g = and_(g1, g2)
+                if g != FALSE:
+                    r = combine(r1, r2)
+                    if r:
+                        out[r] = or_(out.get(r, FALSE), g)
+        return out
+
+    def successors(self, residual: Residual) -> Partition:
+        out: Partition = {}
+        for conj in sorted(residual, key=sorted):
+            out = self.or_partitions(out, self.conjunction(tuple(sorted(conj))))
+        return out
+
+    def conjunction(self, elements: tuple[int, ...]) -> Partition:
+        if not elements:
+            return {RES_TRUE: TRUE}
+        p = self._conj_partitions.get(elements)
+        if p is None:
+            p = self.and_partitions(self.partition(elements[0]), self.conjunction(elements[1:]))
+            self._conj_partitions[elements] = p
+        return p
+
+    # -- exploration -------------------------------------------------------
+
+    def dfa(self) -> DFA:
+        initial = self.simplified(self.residual(self.root))
+        number = {initial: 0}
+        order = [initial]
+        transitions = []
+        for residual in order:  # grows while iterating: breadth-first
+            src = number[residual]
+            for succ, guard in self.successors(residual).items():
+                succ = self.simplified(succ)
+                if succ not in number:
+                    number[succ] = len(order)
+                    order.append(succ)
+                transitions.append((src, guard, number[succ]))
+        accepting = frozenset({number[RES_TRUE]} if RES_TRUE in number else ())
+        names = [self.residual_text(r) for r in order]
+        dfa = DFA(tuple(self.ap), self.bdd, len(order), 0, accepting, transitions, names)
+        return dfa.minimise()
+
+    def residual_text(self, residual: Residual) -> str:
+        if not residual:
+            return "false"
+        terms = []
+        for conj in sorted(residual, key=sorted):
+            texts = [self.term_text(e, nested=len(conj) > 1 or len(residual) > 1) for e in sorted(conj)]
+            terms.append(" & ".join(texts) or "true")
+        return " | ".join(terms)
+
+    def term_text(self, t: int, nested: bool = False) -> str:
+        """Spot syntax for term ``t`` (parenthesised if ``nested`` and binary)."""
+        key = self.keys[t]
+        kind = key[0]
+        if kind == "const":
+            return "true" if key[1] else "false"
+        if kind == "lit":
+            return key[1] if key[2] else "!" + key[1]
+        if kind in ("X", "F"):
+            text = f"{kind} {self.term_text(key[1], nested=True)}"
+        elif kind in ("&", "|"):
+            text = f" {kind} ".join(self.term_text(c, nested=True) for c in key[1])
+        else:
+            text = f"{self.term_text(key[1], True)} {kind} {self.term_text(key[2], True)}"
+        return f"({text})" if nested and kind in ("&", "|", "U", "M") else text
+
+
+def _res_and(r1: Residual, r2: Residual) -> Residual:
+    if r1 == RES_TRUE or not r2:
+        return r2
+    if r2 == RES_TRUE or not r1:
+        return r1
+    if len(r1) == 1 and len(r2) == 1:  # the common case: nothing to absorb
+        return frozenset({next(iter(r1)) | next(iter(r2))})
+    return _absorb({a | b for a in r1 for b in r2})
+
+
+def _res_or(r1: Residual, r2: Residual) -> Residual:
+    if not r1 or r2 == RES_TRUE:
+        return r2
+    if not r2 or r1 == RES_TRUE:
+        return r1
+    return _absorb(r1 | r2)
+
+
+def _absorb(conjs) -> Residual:
+    """Drop each conjunction that contains another one (``a | a & b == a``)."""
+    unique = set(conjs)
+    singles = {next(iter(c)) for c in unique if len(c) == 1}
+    # Most residuals are disjunctions of single elements: test those by membership.
+    wide = sorted((c for c in unique if len(c) > 1 and singles.isdisjoint(c)), key=len)
+    kept = [c for c in unique if len(c) <= 1]
+    if frozenset() in unique:
+        return RES_TRUE
+    for i, c in enumerate(wide):
+        if not any(k < c for k in wide[:i]):
+            kept.append(c)
+    return frozenset(kept)
