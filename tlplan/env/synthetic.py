@@ -36,8 +36,8 @@ def road_network(n_nodes: int = 378_040, n_arcs: int = 1_131_664, seed: int = 0)
     Parameters
     ----------
     n_nodes, n_arcs : int
-        Exact sizes; ``2 (n_nodes - 1) <= n_arcs`` and the lattice must have
-        enough streets (about ``4 n_nodes`` arcs at most).
+        Exact sizes: ``2 (n_nodes - 1) <= n_arcs <= 2 * (lattice streets)``
+        (about ``4 n_nodes``); a ``ValueError`` otherwise.
     seed : int
         The result is a function of ``(n_nodes, n_arcs, seed)``.
 
@@ -54,11 +54,12 @@ def road_network(n_nodes: int = 378_040, n_arcs: int = 1_131_664, seed: int = 0)
     tree = _spanning_tree(n_nodes, ends, rng)
     extra_budget = n_arcs - 2 * (n_nodes - 1)
     others = np.flatnonzero(~tree)
-    n_one_way = round(extra_budget * ONE_WAY_SHARE)
-    n_one_way += (extra_budget - n_one_way) % 2  # the two-way streets take an even number of arcs
+    if not 0 <= extra_budget <= 2 * len(others):
+        raise ValueError(f"{n_nodes} nodes take between {2 * (n_nodes - 1)} and {2 * len(ends)} arcs, not {n_arcs}")
+    # One-way streets spend a lattice street on one arc; near the maximum there is no room for them.
+    n_one_way = min(round(extra_budget * ONE_WAY_SHARE), 2 * len(others) - extra_budget)
+    n_one_way += (extra_budget - n_one_way) % 2  # two-way streets take an even number; the cap has its parity
     n_two_way = (extra_budget - n_one_way) // 2
-    if extra_budget < 0 or n_one_way + n_two_way > len(others):
-        raise ValueError(f"{n_arcs} arcs is impossible for {n_nodes} nodes (between {2 * (n_nodes - 1)} and about {4 * n_nodes})")
     chosen = rng.permutation(others)[: n_one_way + n_two_way]
     one_way, two_way = chosen[:n_one_way], np.concatenate([np.flatnonzero(tree), chosen[n_one_way:]])
     flip = rng.random(n_one_way) < 0.5

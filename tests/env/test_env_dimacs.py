@@ -1,0 +1,107 @@
+import numpy as np
+import pytest
+
+from tlplan.env import dimacs, load_environment
+from tlplan.env.dimacs import read_dimacs, write_dimacs
+from tlplan.env.synthetic import road_network
+from tlplan.errors import EnvironmentLoadError, ProblemError
+
+GR = """c a tiny graph
+p sp 4 6
+a 1 2 5
+a 2 1 5
+a 2 3 2.5
+a 3 4 1
+a 4 1 7
+a 2 3 9
+"""
+CO = """p aux sp co 4
+v 3 30 -3
+v 1 10 -1
+v 2 20 -2
+v 4 40 -4
+"""
+
+
+@pytest.fixture
+def tiny(tmp_path):
+    (tmp_path / "g.gr").write_text(GR)
+    (tmp_path / "g.co").write_text(CO)
+    return tmp_path
+
+
+def test_reads_arcs_keeping_the_shortest_parallel_arc(tiny):
+    ts = read_dimacs(tiny / "g.gr", tiny / "g.co")
+    assert ts.kind == "dimacs" and ts.keys == [1, 2, 3, 4]
+    heads, lengths = ts.neighbours(1)
+    assert heads.tolist() == [0, 2] and lengths.tolist() == [5.0, 2.5]
+    assert ts.pos.tolist() == [[10, -1], [20, -2], [30, -3], [40, -4]]
+
+
+def test_without_coordinates_positions_are_zero(tiny):
+    assert not read_dimacs(tiny / "g.gr").pos.any()
+
+
+def test_load_environment_with_ids_and_relative_paths(tiny):
+    spec = {"dimacs": {"graph": "g.gr", "coordinates": "g.co"}, "labels": {"a": [3, "4"]}, "start": 2}
+    ts = load_environment(spec, tiny, tiny / "cache")
+    assert ts.start == 1 and ts.labels["a"].tolist() == [2, 3]
+    assert ts.meta["source"] == str(tiny / "g.gr")
+
+
+def test_unknown_node_id_is_a_problem_error(tiny):
+    spec = {"dimacs": {"graph": "g.gr"}, "labels": {"a": [3, 99]}, "start": 1}
+    with pytest.raises(ProblemError, match="node 99 is not in the graph") as info:
+        load_environment(spec, tiny, tiny / "cache")
+    assert info.value.path == ("environment", "labels", "a", 1)
+
+
+@pytest.mark.parametrize(
+    ("text", "message"),
+    [
+        ("a 1 2 3\n", "no problem line"),
+        (GR.replace("a 4 1 7\n", ""), "declares 6 arcs, the file has 5"),
+        (GR.replace("a 3 4 1", "a 3 5 1"), "node ids must be integers in 1..4"),
+        (GR.replace("a 3 4 1", "a 3 4 -1"), ">= 0"),
+        (GR.replace("a 3 4 1", "a 3 four 1"), "malformed line"),
+    ],
+)
+def test_corrupt_graph_files(tmp_path, text, message):
+    (tmp_path / "bad.gr").write_text(text)
+    with pytest.raises(EnvironmentLoadError, match=message) as info:
+        read_dimacs(tmp_path / "bad.gr")
+    assert str(tmp_path / "bad.gr") in str(info.value)
+
+
+def test_corrupt_coordinates(tiny):
+    (tiny / "bad.co").write_text(CO.replace("v 4 40 -4\n", "v 1 40 -4\n"))
+    with pytest.raises(EnvironmentLoadError, match="one 'v' line"):
+        read_dimacs(tiny / "g.gr", tiny / "bad.co")
+
+
+def test_missing_file(tmp_path):
+    with pytest.raises(EnvironmentLoadError, match="no such file"):
+        load_environment({"dimacs": {"graph": "nope.gr"}, "start": 1}, tmp_path, tmp_path)
+
+
+def test_write_then_read_round_trips(tmp_path):
+    ts = road_network(500, 1400, seed=3)
+    write_dimacs(ts, tmp_path / "r.gr", tmp_path / "r.co", comment="synthetic\nseed 3")
+    back = read_dimacs(tmp_path / "r.gr", tmp_path / "r.co")
+    assert (tmp_path / "r.gr").read_text().startswith("c synthetic\nc seed 3\np sp 500 1400\na ")
+    for name in ("indptr", "indices", "weights", "pos"):
+        assert np.array_equal(getattr(ts, name), getattr(back, name))
+
+
+def test_second_load_comes_from_the_cache(tiny, monkeypatch):
+    calls = []
+    real = dimacs.read_dimacs
+    monkeypatch.setattr(dimacs, "read_dimacs", lambda *a: calls.append(a) or real(*a))
+    spec = {"dimacs": {"graph": "g.gr", "coordinates": "g.co"}, "start": 1}
+    first = load_environment(spec, tiny, tiny / "cache")
+    second = load_environment(spec, tiny, tiny / "cache")
+    assert len(calls) == 1
+    assert second.keys == first.keys and np.array_equal(second.weights, first.weights)
+    (tiny / "g.gr").write_text(GR.replace("a 3 4 1", "a 3 4 2"))  # new content, new entry
+    assert load_environment(spec, tiny, tiny / "cache").neighbours(2)[1].tolist() == [2.0]
+    assert len(calls) == 2
