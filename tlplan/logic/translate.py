@@ -24,7 +24,7 @@ Examples
 --------
 >>> dfa = translate("F bread_s & F ice_cream_s")
 >>> dfa.n_states, sorted(dfa.accepting)
-(4, [3])
+(4, [1])
 >>> dfa.accepts([{"bread_s"}, set(), {"ice_cream_s"}])
 True
 """
