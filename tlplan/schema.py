@@ -64,6 +64,7 @@ _CANONICAL_WORDS = {"true", "false", "null", "~", ""}
 _MAP_TAG = "tag:yaml.org,2002:map"
 _SEQ_TAG = "tag:yaml.org,2002:seq"
 _MAX_NODES = 5_000_000
+_MAX_FLOAT = 1.7976931348623157e308
 
 
 @dataclass
@@ -337,7 +338,7 @@ class Number(Validator):
         return _is_number(x)
 
     def __call__(self, x, path, doc):
-        if not _is_number(x) or not math.isfinite(x) \
+        if not _is_number(x) or not (math.isfinite(x) if isinstance(x, float) else abs(x) <= _MAX_FLOAT) \
                 or (self.min is not None and x < self.min) or (self.max is not None and x > self.max):
             self.expected(x, path, doc)
         return x

@@ -1,5 +1,7 @@
 """Whatever the file holds, loading it raises ProblemError or succeeds -- never anything else."""
 
+import copy
+
 import yaml
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
@@ -51,3 +53,36 @@ def test_random_edits_of_a_valid_file(files, base, edits):
 @given(st.binary(max_size=60))
 def test_random_bytes(files, data):
     _check(files, data)
+
+
+def _paths(x, prefix=()):
+    yield prefix
+    if isinstance(x, dict):
+        for k, v in x.items():
+            yield from _paths(v, prefix + (k,))
+    elif isinstance(x, list):
+        for i, v in enumerate(x):
+            yield from _paths(v, prefix + (i,))
+
+
+WFSE_DOC = {"wfse": {"states": ["z0", "z1"], "initial": "z0", "final": ["z1"],
+                     "transitions": [{"src": "z0", "dst": "z1", "from": "bread_s", "to": None, "cost": 1}]}}
+
+
+@SETTINGS
+@given(st.data())
+def test_random_replacements_in_a_valid_problem(files, base, data):
+    doc = yaml.safe_load(base)
+    if data.draw(st.booleans()):
+        doc["relaxations"] = copy.deepcopy(WFSE_DOC)
+    for _ in range(data.draw(st.integers(1, 3))):
+        paths = [p for p in _paths(doc) if p]
+        path = data.draw(st.sampled_from(paths))
+        parent = doc
+        for part in path[:-1]:
+            parent = parent[part]
+        if data.draw(st.booleans()) and isinstance(parent, dict):
+            del parent[path[-1]]
+        else:
+            parent[path[-1]] = data.draw(values)
+    _check(files, yaml.safe_dump(doc))

@@ -393,3 +393,10 @@ def test_bad_wfse(files, old, new, expected):
 def test_wfse_same_letter_between_states_is_allowed(files):
     p = files.load(WFSE.replace("from: a, to: b, cost: 5", "from: a, to: a, cost: 0"))
     assert p.relaxations["wfse"]["transitions"][0]["to"] == "a"
+
+
+def test_huge_numbers(files, base):
+    msg = files.error(base.replace("lambda: 1.0", "lambda: 1" + "0" * 400))
+    assert msg.startswith("problem.yaml:10: lambda: expected a number >= 0, got 1000")
+    msg = files.error(base.replace("lambda: 1.0", "lambda: 1" + "0" * 5000))
+    assert msg.startswith("problem.yaml:10: malformed YAML: cannot read '1000")
