@@ -1,7 +1,8 @@
 """An array binary heap for compiled code, ordered by the key triple ``(a, b, c)``.
 
-The open list uses ``(f, -g, insertion counter)``; Dijkstra uses
-``(distance, 0, 0)``.  Callers own the arrays and make room before pushing.
+The open list of the kernel uses ``(f, -g, insertion counter)``.  Callers own
+the arrays and make room before pushing.  Everything is inlined into the
+kernel, which saves a call (and reference counting) per heap operation.
 """
 
 from __future__ import annotations
@@ -9,7 +10,7 @@ from __future__ import annotations
 from numba import njit
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _before(ka, kb, kc, i, j):
     if ka[i] != ka[j]:
         return ka[i] < ka[j]
@@ -18,7 +19,7 @@ def _before(ka, kb, kc, i, j):
     return kc[i] < kc[j]
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _swap(ka, kb, kc, val, i, j):
     ka[i], ka[j] = ka[j], ka[i]
     kb[i], kb[j] = kb[j], kb[i]
@@ -26,7 +27,7 @@ def _swap(ka, kb, kc, val, i, j):
     val[i], val[j] = val[j], val[i]
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def heap_push(ka, kb, kc, val, size, a, b, c, v):
     """Insert ``v`` with key ``(a, b, c)`` into a heap of ``size`` items; returns the new size."""
     i = size
@@ -40,7 +41,7 @@ def heap_push(ka, kb, kc, val, size, a, b, c, v):
     return size + 1
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def heap_pop(ka, kb, kc, val, size):
     """Remove the smallest item (read it at index 0 first); returns the new size."""
     size -= 1

@@ -35,7 +35,7 @@ N_ENT, HEAP, COUNTER, EXPANDED, PUSHED, REOPENED, GOAL = range(7)
 CLOSED, EPS = 1, 2
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _slot(table, ent_state, key):
     """The table slot holding ``key``, or the empty slot where it belongs (linear probing)."""
     mask = len(table) - 1
@@ -49,6 +49,12 @@ def _slot(table, ent_state, key):
 @njit(cache=True)
 def _double(a):
     return np.concatenate((a, np.empty_like(a)))
+
+
+@njit(cache=True, inline="always")
+def _has_room(store, extra):
+    n = store[10][N_ENT] + extra
+    return n <= len(store[1]) and 2 * n <= len(store[0]) and store[10][HEAP] + extra <= len(store[6])
 
 
 @njit(cache=True)
@@ -71,7 +77,7 @@ def _reserve(store, extra):
     return table, ent_state, ent_g, ent_parent, ent_edge, ent_flags, hf, hg, hc, he, cnt
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _relax(heur, store, n_states, x, q, g, parent, edge, flags):
     """Record ``(x, q)`` reached at cost ``g`` if that is new or strictly better, and push it."""
     table, ent_state, ent_g, ent_parent, ent_edge, ent_flags, hf, hg, hc, he, cnt = store
@@ -140,7 +146,9 @@ def kernel_step(prob, heur, sizes, lam, store, budget):
         ent_flags[e] |= CLOSED
         done += 1
         cnt[EXPANDED] += 1
-        store = _reserve(store, (indptr[x + 1] - indptr[x] + 1) * max_step + max_eps)
+        extra = (indptr[x + 1] - indptr[x] + 1) * max_step + max_eps
+        if not _has_room(store, extra):
+            store = _reserve(store, extra)
         for k in range(indptr[x] - 1, indptr[x + 1]):
             x2, w_ts = (x, 0.0) if k < indptr[x] else (np.int64(indices[k]), weights[k])
             r = q * n_letters + node_letter[x2]

@@ -16,9 +16,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from tlplan.env.ts import csr_from_arcs
+from scipy.sparse.csgraph import dijkstra
+
 from tlplan.relax.tables import LetterTables
-from tlplan.search.distances import distances_to_letters, multi_source_dijkstra
+from tlplan.search.distances import arcs_graph, distances_to_letters, nearest
 from tlplan.search.heuristics.table import HeuristicTable
 from tlplan.search.task import ProductTask
 
@@ -100,20 +101,14 @@ def _abstract_cost_to_go(tables: LetterTables, letter: _Moves, eps: _Moves, M: n
     cost = np.concatenate([(M[:, letter.letter].T + lam * letter.weight[:, None]).ravel(),
                            np.repeat(lam * eps.weight, L)])
     finite = np.isfinite(cost)
-    indptr, indices, weights = csr_from_arcs(tables.n_states * L, heads[finite], tails[finite], cost[finite])
+    reverse = arcs_graph(tables.n_states * L, heads[finite], tails[finite], cost[finite])
     goals = (np.flatnonzero(tables.accepting)[:, None] * L + p).ravel()
-    H = multi_source_dijkstra(indptr, indices, weights, goals, np.zeros(len(goals)))
-    return H.reshape(tables.n_states, L)
+    return nearest(reverse, goals).reshape(tables.n_states, L)
 
 
 def _epsilon_closure(tables: LetterTables, eps: _Moves, lam: float) -> np.ndarray:
     """``E[q, q1]``: cheapest chain of deletion moves from ``q`` to ``q1`` (0 on the diagonal)."""
-    indptr, indices, weights = csr_from_arcs(tables.n_states, eps.src, eps.dst, lam * eps.weight)
-    E = np.full((tables.n_states, tables.n_states), np.inf)
-    one = np.zeros(1)
-    for q in range(tables.n_states):
-        E[q] = multi_source_dijkstra(indptr, indices, weights, np.array([q]), one)
-    return E
+    return dijkstra(arcs_graph(tables.n_states, eps.src, eps.dst, lam * eps.weight), directed=True)
 
 
 def _rows(tables: LetterTables, letter: _Moves, H: np.ndarray, E: np.ndarray, target: np.ndarray, lam: float):

@@ -77,7 +77,7 @@ class HeuristicTable:
         return sum(a.nbytes for a in self.arrays())
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def evaluate(heur, x, q):
     """:meth:`HeuristicTable.__call__` for compiled code (``heur`` = :meth:`HeuristicTable.arrays`)."""
     c0, row_indptr, row_target, row_const, D = heur
