@@ -235,18 +235,20 @@ class BDD:
         walk(u, {})
         return out
 
-    def to_str(self, u: int) -> str:
+    def to_str(self, u: int, rename: Mapping[str, str] | None = None) -> str:
         """A Spot-style guard: ``true``, ``false`` or a DNF such as ``a & !b | c``.
 
         The cubes are those of :meth:`cubes` after dropping literals that the
         rest of the cube makes redundant, so ``a | b`` prints as ``a | b``.
+        ``rename`` maps variable names to the text printed for them.
         """
         if u <= TRUE:
             return "true" if u == TRUE else "false"
         terms = []
         for cube in self._prime_cover(u):
             names = sorted(cube, key=self._index.__getitem__)
-            terms.append(" & ".join(n if cube[n] else "!" + n for n in names))
+            shown = [rename[n] if rename else n for n in names]
+            terms.append(" & ".join(t if cube[n] else "!" + t for n, t in zip(names, shown)))
         return " | ".join(terms)
 
     def _prime_cover(self, u: int) -> list[dict[str, bool]]:
