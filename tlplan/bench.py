@@ -102,15 +102,16 @@ class Run:
         return self.doc.get("stats", {}).get(key)
 
 
-def synthetic_graph(workdir: Path, seed: int) -> tuple[Path, Path]:
-    """The 378,040-node DIMACS stand-in for the paper's city graph, generated once."""
+def synthetic_graph(workdir: Path, seed: int, n_nodes: int = CITY_NODES) -> tuple[Path, Path]:
+    """The DIMACS stand-in for the paper's city graph (its arc/node ratio kept), generated once."""
     from tlplan.env.dimacs import write_dimacs
     from tlplan.env.synthetic import road_network
 
-    gr, co = workdir / f"city-{seed}.gr", workdir / f"city-{seed}.co"
+    n_arcs = CITY_ARCS if n_nodes == CITY_NODES else round(n_nodes * CITY_ARCS / CITY_NODES)
+    gr, co = workdir / f"city-{n_nodes}-{seed}.gr", workdir / f"city-{n_nodes}-{seed}.co"
     if not (gr.exists() and co.exists()):
-        write_dimacs(road_network(CITY_NODES, CITY_ARCS, seed=seed), gr, co,
-                     comment=f"tlplan synthetic road network, seed {seed}")
+        write_dimacs(road_network(n_nodes, n_arcs, seed=seed), gr, co,
+                     comment=f"tlplan synthetic road network, {n_nodes} nodes, seed {seed}")
     return gr, co
 
 
@@ -199,7 +200,8 @@ def warm_supermarket(cache_dir: Path) -> float:
 
 
 def run_bench(output: Path | None, workdir: Path | None, seed: int, names: list[str] | None,
-              city: bool, sweep: bool, time_limit: float, progress=lambda text: None) -> str:
+              city: bool, sweep: bool, time_limit: float, n_nodes: int = CITY_NODES,
+              progress=lambda text: None) -> str:
     """Run the benchmark and return (and write) the Markdown report."""
     from tlplan.report.bench import report
 
@@ -207,8 +209,8 @@ def run_bench(output: Path | None, workdir: Path | None, seed: int, names: list[
     workdir.mkdir(parents=True, exist_ok=True)
     cache_dir = workdir / "cache"
     chosen = [w for w in WORKLOADS if names is None or w.name in names]
-    progress("generating the synthetic 378,040-node graph")
-    gr, co = synthetic_graph(workdir, seed)
+    progress(f"synthetic {n_nodes:,}-node graph")
+    gr, co = synthetic_graph(workdir, seed, n_nodes)
     runs: list[Run] = []
     for w in chosen:
         runs += bench_workload(w, "synthetic", synthetic_problem(w, gr, co, workdir, seed), cache_dir,
@@ -221,7 +223,7 @@ def run_bench(output: Path | None, workdir: Path | None, seed: int, names: list[
     progress("warm start of problems/supermarket.yaml")
     warm = warm_supermarket(cache_dir)
     command = "tlplan bench " + " ".join(sys.argv[2:]) if sys.argv[1:2] == ["bench"] else "tlplan bench"
-    text = report(runs, warm, command=command, machine=_machine(), seed=seed)
+    text = report(runs, warm, command=command, machine=_machine(), seed=seed, n_nodes=n_nodes)
     if output is not None:
         from tlplan.report.output import write_atomic
 

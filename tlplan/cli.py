@@ -143,15 +143,21 @@ def verify(problem_file, solution_file, cache_dir, quiet):
               help="Choose the paper heuristic's gammas by a sweep, as the paper did (else its own gammas).")
 @click.option("--time-limit", type=click.FloatRange(min=1), default=300, show_default=True,
               help="Search time limit of each run, seconds.")
+@click.option("--nodes", type=click.IntRange(min=100), default=378_040, show_default=True,
+              help="Size of the synthetic graph (arcs scale with it); smaller for a quick look.")
 @user_errors
-def bench(output, workdir, seed, names, city, sweep, time_limit):
+def bench(output, workdir, seed, names, city, sweep, time_limit, nodes):
     """Measure the paper's Table I workloads with every engine and heuristic."""
     from rich.console import Console
 
     from tlplan.bench import run_bench
 
     console = Console(stderr=True)
-    text = run_bench(output, workdir, seed, list(names) or None, city, sweep, time_limit,
+    text = run_bench(output, workdir, seed, list(names) or None, city, sweep, time_limit, nodes,
                      progress=lambda msg: console.log(msg))
     if output is None:
         click.echo(text, nl=False)
+
+
+if __name__ == "__main__":
+    main()

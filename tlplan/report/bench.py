@@ -83,7 +83,7 @@ def targets(runs, warm_s: float) -> list[str]:
     return rows
 
 
-def report(runs, warm_s: float, command: str, machine: str, seed: int) -> str:
+def report(runs, warm_s: float, command: str, machine: str, seed: int, n_nodes: int) -> str:
     """The whole ``docs/benchmarks.md``."""
     lines = [
         "# Benchmarks",
@@ -93,7 +93,7 @@ def report(runs, warm_s: float, command: str, machine: str, seed: int) -> str:
         f"- command: `{command}`",
         f"- machine: {machine}",
         f"- date: {datetime.date.today().isoformat()}",
-        f"- synthetic graph: 378,040 nodes, 1,131,664 arcs (the paper's city graph size), seed {seed};"
+        f"- synthetic graph: {n_nodes:,} nodes (the paper's city graph: 378,040 nodes, 1,131,664 arcs), seed {seed};"
         " labels placed at random from the same seed; relaxed variants without the substituted propositions",
         "- every row is one whole `tlplan solve` process; `runtime s` is precompute + search"
         " with the graph already loaded, `wall s` the whole process",
