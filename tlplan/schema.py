@@ -186,7 +186,7 @@ def parse_yaml(text: str, file: str = "<string>") -> LocatedYAML:
             except yaml.YAMLError as exc:
                 bad(f"malformed YAML: {_yaml_problem(exc) if isinstance(exc, yaml.MarkedYAMLError) else exc}", _mark_line(exc) or line)
             except (ValueError, TypeError, ArithmeticError):
-                bad(f"malformed YAML: cannot read {node.value!r} as {node.tag.replace('tag:yaml.org,2002:', '!!')}", line)
+                bad(f"malformed YAML: cannot read {show(node.value)} as {node.tag.replace('tag:yaml.org,2002:', '!!')}", line)
             if node.style is None and isinstance(value, str) and _FLOAT_RE.fullmatch(value):
                 value = float(value.replace("_", ""))
             if node.style is None and (value is None or isinstance(value, bool)) \
