@@ -117,7 +117,7 @@ def network_conditions(network_type: str) -> list[tuple[str, str | None, str | N
     from osmnx._overpass import _get_network_filter  # lazy: importing osmnx costs a second
 
     text = _get_network_filter(network_type)
-    conditions = [(key, op or None, value) for key, op, value in _CONDITION.findall(text)]
+    conditions = [(key, op or None, value if op else None) for key, op, value in _CONDITION.findall(text)]
     if not conditions or _CONDITION.sub("", text).strip():
         raise EnvironmentLoadError(f"cannot interpret osmnx's '{network_type}' filter: {text}")
     return conditions

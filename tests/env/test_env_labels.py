@@ -1,0 +1,106 @@
+import numpy as np
+import pytest
+from conftest import osm_file
+
+from tlplan.env import LabelWarning, load_environment
+from tlplan.env.labels import NodeResolver
+from tlplan.env.osm import read_osm
+from tlplan.errors import ProblemError
+
+GRID = {"grid": {"size": [10, 10], "obstacles": [[0, 1]]}, "start": [0, 0]}
+
+
+def aguascalientes(**extra):
+    return {"osm": {"file": str(osm_file("aguascalientes.osm.pbf"))}, "start": {"point": [21.88, -102.29]}} | extra
+
+
+def test_random_labels_are_deterministic_and_on_free_nodes(tmp_path):
+    spec = GRID | {"labels": {"a": [[5, 5]]}, "random_labels": {"seed": 7, "counts": {"a": 1, "b": [1, 4], "c": 3}}}
+    first = load_environment(spec, tmp_path, tmp_path)
+    second = load_environment(spec, tmp_path, tmp_path)
+    other = load_environment(spec | {"random_labels": {"seed": 8, "counts": {"a": 1, "b": [1, 4], "c": 3}}}, tmp_path, tmp_path)
+    assert {p: v.tolist() for p, v in first.labels.items()} == {p: v.tolist() for p, v in second.labels.items()}
+    assert {p: v.tolist() for p, v in first.labels.items()} != {p: v.tolist() for p, v in other.labels.items()}
+    assert len(first.labels["a"]) == 2 and 1 <= len(first.labels["b"]) <= 4 and len(first.labels["c"]) == 3
+    placed = np.concatenate(list(first.labels.values()))
+    assert len(np.unique(placed)) == len(placed) and first.start not in placed
+    assert all(v.dtype == np.int32 and np.all(np.diff(v) > 0) for v in first.labels.values())
+
+
+def test_random_labels_may_use_the_start(tmp_path):
+    spec = {"grid": {"size": [1, 2]}, "start": [0, 0], "random_labels": {"seed": 1, "counts": {"a": 2}, "exclude_start": False}}
+    assert load_environment(spec, tmp_path, tmp_path).labels["a"].tolist() == [0, 1]
+
+
+@pytest.mark.parametrize(
+    ("random", "path"),
+    [
+        ({"seed": 1, "counts": {"a": 200}}, ("environment", "random_labels", "counts", "a")),
+        ({"seed": 1, "counts": {"a": [3, 1]}}, ("environment", "random_labels", "counts", "a")),
+        ({"seed": -1, "counts": {}}, ("environment", "random_labels", "seed")),
+        ({"seed": 1, "counts": {"a": "many"}}, ("environment", "random_labels", "counts", "a")),
+    ],
+)
+def test_bad_random_labels(tmp_path, random, path):
+    with pytest.raises(ProblemError) as info:
+        load_environment(GRID | {"random_labels": random}, tmp_path, tmp_path)
+    assert info.value.path == path
+
+
+def test_tags_points_and_ids_mix(tmp_path):
+    ts = read_osm(osm_file("aguascalientes.osm.pbf"))
+    node = ts.keys[17]
+    spec = aguascalientes(labels={"school": {"tags": {"amenity": ["school", "college"]}}, "shop": [node, {"point": ts.pos[3].tolist()}, {"tags": {"shop": True}}]})
+    env = load_environment(spec, tmp_path, tmp_path)
+    assert 5 < len(env.labels["school"]) <= 17  # 14 + 2 + 1 features, some snap to the same node
+    assert {17, 3} <= set(env.labels["shop"].tolist()) and len(env.labels["shop"]) > 2
+
+
+def test_tag_query_matching_nothing_warns(tmp_path):
+    with pytest.warns(LabelWarning, match="environment.labels.fuel.0: no feature matches"):
+        env = load_environment(aguascalientes(labels={"fuel": [{"tags": {"amenity": "fuel"}}]}), tmp_path, tmp_path)
+    assert env.labels["fuel"].tolist() == []
+
+
+def test_tag_features_are_cached(tmp_path, monkeypatch):
+    from tlplan.env import osm
+
+    spec = aguascalientes(labels={"s": {"tags": {"amenity": "school"}}})
+    first = load_environment(spec, tmp_path, tmp_path)
+    monkeypatch.setattr(osm, "_objects", lambda *a, **k: pytest.fail("the file was read again"))
+    assert load_environment(spec, tmp_path, tmp_path).labels["s"].tolist() == first.labels["s"].tolist()
+
+
+@pytest.mark.parametrize(
+    ("labels", "path", "message"),
+    [
+        ({"a": [{"tags": {}}]}, ("environment", "labels", "a", 0, "tags"), "non-empty mapping"),
+        ({"a": [{"tags": {"amenity": 3}}]}, ("environment", "labels", "a", 0, "tags"), "amenity"),
+        ({"a": [{"point": [121.0, 3.0]}]}, ("environment", "labels", "a", 0, "point"), "not a [lat, lon]"),
+        ({"a": [{"where": 1}]}, ("environment", "labels", "a", 0), "expected a node"),
+        ({"a": [12]}, ("environment", "labels", "a", 0), "node 12 is not in the graph (use {point"),
+        ({"a": [True]}, ("environment", "labels", "a", 0), "expected a node id"),
+    ],
+)
+def test_bad_map_labels(tmp_path, labels, path, message):
+    with pytest.raises(ProblemError) as info:
+        load_environment(aguascalientes(labels=labels), tmp_path, tmp_path)
+    assert info.value.path == path and message in str(info.value)
+
+
+def test_nearest_uses_great_circle_distance():
+    ts = read_osm(osm_file("aguascalientes.osm.pbf"))
+    resolver = NodeResolver(ts)
+    idx = resolver.nearest(ts.pos[[5, 9]] + 1e-7, ("p",))
+    assert idx.tolist() == [5, 9]
+
+
+@pytest.mark.slow
+def test_liechtenstein_city_labels(tmp_path, liechtenstein):
+    spec = {
+        "osm": {"file": str(osm_file("liechtenstein.osm.pbf"))},
+        "start": {"point": [47.141, 9.521]},
+        "labels": {name: {"tags": tags} for name, tags in {"fuel": {"amenity": "fuel"}, "bakery": {"shop": "bakery"}, "books": {"shop": "books"}}.items()},
+    }
+    env = load_environment(spec, tmp_path, tmp_path)
+    assert 10 <= len(env.labels["fuel"]) <= 14 and len(env.labels["bakery"]) == 8 and len(env.labels["books"]) == 3
