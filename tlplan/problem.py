@@ -30,7 +30,7 @@ __all__ = ["Problem", "load_problem", "with_overrides", "PROP_PATTERN", "HEURIST
 
 PROP_PATTERN = r"[a-z_][a-z0-9_]*"
 HEURISTICS = ("zero", "paper", "admissible")
-NETWORK_TYPES = ("drive", "walk", "bike", "all")
+NETWORK_TYPES = ("drive", "drive_service", "walk", "bike", "all", "all_public")
 ENV_KINDS = ("grid", "osm", "graphml", "dimacs")
 
 # ---------------------------------------------------------------------------

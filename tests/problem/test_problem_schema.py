@@ -277,7 +277,7 @@ def test_referenced_directory(files, tmp_path):
 
 @pytest.mark.parametrize("osm, expected", [
     ("{place: 'Vaduz, Liechtenstein', network_type: fly}",
-     "problem.yaml:2: environment.osm.network_type: expected one of 'drive', 'walk', 'bike', 'all', got 'fly'"),
+     "problem.yaml:2: environment.osm.network_type: expected one of 'drive', 'drive_service', 'walk', 'bike', 'all', 'all_public', got 'fly'"),
     ("{place: Vaduz, file: x.pbf}",
      "problem.yaml:2: environment.osm: expected exactly one of the keys file, place, got both file and place"),
     ("{network_type: drive}",
