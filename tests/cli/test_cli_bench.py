@@ -1,0 +1,16 @@
+"""``tlplan bench`` end to end, on a small synthetic graph."""
+
+from __future__ import annotations
+
+
+def test_bench_writes_a_report_with_targets(tlplan, tmp_path):
+    report = tmp_path / "bench.md"
+    run = tlplan("bench", "--nodes", "3000", "--workload", "phi1-relax", "--no-city", "--no-sweep",
+                 "--time-limit", "60", "--workdir", tmp_path / "work", "--output", report, timeout=600)
+    assert run.code == 0, run.stderr
+    text = report.read_text()
+    assert "## Targets" in text and "## synthetic" in text
+    rows = [line for line in text.splitlines() if line.startswith("| phi1-relax |")]
+    methods = " ".join(rows)
+    assert "admissible" in methods and "h0" in methods and "reference engine" in methods
+    assert all("optimal" in row or "feasible" in row for row in rows)
