@@ -69,12 +69,14 @@ def build_product(task: ProductTask, roots: Iterable[tuple[int, int]] | None = N
                   watch: LimitWatch | None = None) -> tuple[nx.DiGraph, str | None]:
     """The product reachable from ``roots`` (default: the virtual source), with the sink.
 
-    Arcs carry ``weight`` (the move's cost), ``edge`` (PA edge id) and ``eps``.
+    Arcs carry ``weight`` (the move's cost), ``edge`` (PA edge id) and ``eps``;
+    ``graph.graph["built"]`` counts the states whose moves were added.
     Returns the graph and the limit that stopped the construction (or ``None``).
     """
     builder = _Builder(task, roots)
     watch = watch or LimitWatch(Limits(), time.perf_counter())
     _, limit = run_in_chunks(builder.step, lambda: (builder.built, 0), watch, CHUNK)
+    builder.graph.graph["built"] = builder.built
     return builder.graph, limit
 
 
@@ -83,7 +85,7 @@ def search(task: ProductTask, h: HeuristicTable, watch: LimitWatch) -> SearchRes
     t0 = time.perf_counter()
     graph, limit = build_product(task, watch=watch)
     states = graph.number_of_nodes() - 1 - (SINK in graph)
-    result = SearchResult(status="limit", expanded=states, pushed=states, limit=limit)
+    result = SearchResult(status="limit", expanded=graph.graph["built"], pushed=states, limit=limit)
     if limit is None:
         result.status = "infeasible"
         if SINK in graph and nx.has_path(graph, SOURCE, SINK):
