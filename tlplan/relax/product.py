@@ -12,6 +12,7 @@ variables).  For a DFA transition ``s --g--> s'``:
 * deletion ``a -> ~``: an epsilon edge to ``(z', δ(s, {a}))``, guard true,
   taken without the robot moving (the search takes it only after the first
   letter has been read).  Epsilon self-loops are left out: they change nothing.
+  Edits out of accepting states are left out too: a plan ends there.
 
 Accepting states are ``final x accepting``; states that cannot reach
 acceptance are trimmed (the initial state always stays).
@@ -197,6 +198,8 @@ def _explore(dfa: DFA, wfse: WFSE) -> tuple[list[tuple[str, int]], list[tuple]]:
     for src, (z, s) in enumerate(states):  # grows while iterating: breadth-first
         for g, s2 in dfa.out(s):
             add(src, z, s2, g, 0.0, False, None)
+        if z in wfse.final and s in dfa.accepting:
+            continue  # a plan ends at its first accepting state: edits there are never used
         for t in edits_from[z]:
             if t.rule.kind == "deletion":
                 s2 = dfa.step(s, {t.rule.from_prop})
