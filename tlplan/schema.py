@@ -61,9 +61,12 @@ def fail(reason: str, path=(), line: int | None = None):
 
 _FLOAT_RE = re.compile(r"[-+]?(?:\d[\d_]*(?:\.\d*)?|\.\d+)[eE][-+]?\d+")
 _CANONICAL_WORDS = {"true", "false", "null", "~", ""}
+_INT_TAG = "tag:yaml.org,2002:int"
+_DEC_RE = re.compile(r"-?(?:0|[1-9][0-9]{0,17})")
 _MAP_TAG = "tag:yaml.org,2002:map"
 _SEQ_TAG = "tag:yaml.org,2002:seq"
 _MAX_NODES = 5_000_000
+_FAST_LOADER = getattr(yaml, "CSafeLoader", None)
 _MAX_FLOAT = 1.7976931348623157e308
 
 
@@ -181,15 +184,17 @@ def parse_yaml(text: str, file: str = "<string>") -> LocatedYAML:
             bad("document too large (more than 5 million YAML nodes; aliases expanding?)", node.start_mark.line + 1)
         line = node.start_mark.line + 1
         if isinstance(node, ScalarNode):
+            if node.tag == _INT_TAG and _DEC_RE.fullmatch(node.value):  # fast path for the common case
+                return int(node.value)
             try:
                 value = loader.construct_object(node, deep=True)
             except yaml.YAMLError as exc:
                 bad(f"malformed YAML: {_yaml_problem(exc) if isinstance(exc, yaml.MarkedYAMLError) else exc}", _mark_line(exc) or line)
             except (ValueError, TypeError, ArithmeticError):
                 bad(f"malformed YAML: cannot read {show(node.value)} as {node.tag.replace('tag:yaml.org,2002:', '!!')}", line)
-            if node.style is None and isinstance(value, str) and _FLOAT_RE.fullmatch(value):
+            if not node.style and isinstance(value, str) and _FLOAT_RE.fullmatch(value):
                 value = float(value.replace("_", ""))
-            if node.style is None and (value is None or isinstance(value, bool)) \
+            if not node.style and (value is None or isinstance(value, bool)) \
                     and node.value.lower() not in _CANONICAL_WORDS:
                 out.raw[path] = node.value
             return value
@@ -237,8 +242,16 @@ def parse_yaml(text: str, file: str = "<string>") -> LocatedYAML:
 
     loader = None
     try:
-        loader = yaml.SafeLoader(text)
-        root = loader.get_single_node()
+        root = None
+        if _FAST_LOADER is not None:  # libyaml; on any error, the pure-Python parser words the message
+            try:
+                loader = _FAST_LOADER(text)
+                root = loader.get_single_node()
+            except yaml.YAMLError:
+                loader = None
+        if loader is None:
+            loader = yaml.SafeLoader(text)
+            root = loader.get_single_node()
     except yaml.MarkedYAMLError as exc:
         bad(f"malformed YAML: {_yaml_problem(exc)}", _mark_line(exc) or 1)
     except yaml.reader.ReaderError as exc:
