@@ -34,3 +34,11 @@ def arc_set(ts: TransitionSystem) -> set[tuple]:
         for i in range(ts.n_nodes)
         for j, w in zip(*ts.neighbours(i))
     }
+
+
+def count_calls(monkeypatch: pytest.MonkeyPatch, module: object, name: str) -> list:
+    """Wrap ``module.name`` so that each call appends its arguments to the returned list."""
+    calls: list = []
+    real = getattr(module, name)
+    monkeypatch.setattr(module, name, lambda *args: calls.append(args) or real(*args))
+    return calls

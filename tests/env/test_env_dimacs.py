@@ -1,5 +1,6 @@
 import numpy as np
 import pytest
+from conftest import count_calls
 
 from tlplan.env import dimacs, load_environment
 from tlplan.env.dimacs import read_dimacs, write_dimacs
@@ -94,9 +95,7 @@ def test_write_then_read_round_trips(tmp_path):
 
 
 def test_second_load_comes_from_the_cache(tiny, monkeypatch):
-    calls = []
-    real = dimacs.read_dimacs
-    monkeypatch.setattr(dimacs, "read_dimacs", lambda *a: calls.append(a) or real(*a))
+    calls = count_calls(monkeypatch, dimacs, "read_dimacs")
     spec = {"dimacs": {"graph": "g.gr", "coordinates": "g.co"}, "start": 1}
     first = load_environment(spec, tiny, tiny / "cache")
     second = load_environment(spec, tiny, tiny / "cache")

@@ -78,6 +78,7 @@ def test_tag_features_are_cached(tmp_path, monkeypatch):
         ({"a": [{"tags": {"amenity": 3}}]}, ("environment", "labels", "a", 0, "tags"), "amenity"),
         ({"a": [{"point": [121.0, 3.0]}]}, ("environment", "labels", "a", 0, "point"), "not a [lat, lon]"),
         ({"a": [{"where": 1}]}, ("environment", "labels", "a", 0), "expected a node"),
+        ({"a": [{"tags": {"shop": True}, "near": 3}]}, ("environment", "labels", "a", 0), "only the key 'tags'"),
         ({"a": [12]}, ("environment", "labels", "a", 0), "node 12 is not in the graph (use {point"),
         ({"a": [True]}, ("environment", "labels", "a", 0), "expected a node id"),
     ],

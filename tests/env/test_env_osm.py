@@ -7,7 +7,7 @@ import osmium
 import osmnx
 import pytest
 import requests
-from conftest import arc_set, osm_file
+from conftest import arc_set, count_calls, osm_file
 from scipy.sparse import csr_matrix
 from scipy.sparse.csgraph import connected_components
 
@@ -107,9 +107,7 @@ def test_missing_file_and_bad_options(tmp_path):
 
 
 def test_cache_hit_skips_the_reader(tmp_path, monkeypatch):
-    calls = []
-    real = osm.read_osm
-    monkeypatch.setattr(osm, "read_osm", lambda *a: calls.append(a) or real(*a))
+    calls = count_calls(monkeypatch, osm, "read_osm")
     shutil.copy(osm_file("west-oakland.osm.bz2"), tmp_path / "wo.osm.bz2")  # a temporary copy, to test keying by content
     spec = {"osm": {"file": str(osm_file("west-oakland.osm.bz2"))}, "start": {"point": [37.81, -122.29]}}
     first = load_environment(spec, tmp_path, tmp_path / "cache")

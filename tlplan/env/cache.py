@@ -90,15 +90,19 @@ class GraphCache:
             if tmp is not None:
                 Path(tmp).unlink(missing_ok=True)
 
-    def transition_system(self, key: str, build: Callable[[], TransitionSystem]) -> TransitionSystem:
-        """The cached graph of ``key``, or ``build()`` stored under ``key``."""
+    def transition_system(self, key: str, build: Callable[[], TransitionSystem], **meta: str) -> TransitionSystem:
+        """The cached graph of ``key``, or ``build()`` stored under ``key``.
+
+        ``meta`` (e.g. ``source=...``) is set on the result either way: entries
+        are keyed by content, so the same bytes may have been cached from
+        another path.
+        """
         arrays = self.load(key)
-        if arrays is not None:
-            ts = ts_from_arrays(arrays)
-            if ts is not None:
-                return ts
-        ts = build()
-        self.store(key, ts_to_arrays(ts))
+        ts = ts_from_arrays(arrays) if arrays is not None else None
+        if ts is None:
+            ts = build()
+            self.store(key, ts_to_arrays(ts))
+        ts.meta.update(meta)
         return ts
 
 

@@ -143,7 +143,5 @@ def load_dimacs(spec: dict, base_dir: Path, cache: GraphCache, path: tuple = ("e
     if coordinates is not None:
         coordinates = resolve_file(coordinates, base_dir, path + ("coordinates",))
         files.append(coordinates)
-    ts = cache.transition_system(cache.key("dimacs", files), lambda: read_dimacs(graph, coordinates))
-    # The entry is keyed by content: the same bytes may have been cached from another path.
-    ts.meta.update({"source": str(graph)} | ({"coordinates": str(coordinates)} if coordinates else {}))
-    return ts
+    paths = {"source": str(graph)} | ({"coordinates": str(coordinates)} if coordinates else {})
+    return cache.transition_system(cache.key("dimacs", files), lambda: read_dimacs(graph, coordinates), **paths)

@@ -24,9 +24,8 @@ def load_graphml(spec: dict, base_dir: Path, cache: GraphCache, path: tuple = ("
     weight = spec.get("weight", "length")
     if not isinstance(weight, str) or not weight:
         raise ProblemError(f"weight must name an edge attribute, got {weight!r}", path=path + ("weight",))
-    ts = cache.transition_system(cache.key("graphml", [file], weight=weight), lambda: read_graphml(file, weight))
-    ts.meta["source"] = str(file)  # the entry may have been cached from another path
-    return ts
+    key = cache.key("graphml", [file], weight=weight)
+    return cache.transition_system(key, lambda: read_graphml(file, weight), source=str(file))
 
 
 def read_graphml(file: Path, weight: str = "length") -> TransitionSystem:

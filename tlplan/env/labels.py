@@ -58,14 +58,6 @@ class NodeResolver:
             return self._cell(value, path)
         return self._node_id(value, path)
 
-    def nodes(self, value: Any, path: tuple) -> np.ndarray:
-        """The indices of one label entry: a node reference or ``{tags: ...}``."""
-        if isinstance(value, dict) and "tags" in value:
-            if set(value) != {"tags"}:
-                raise ProblemError(f"a tag entry has only the key 'tags', got {sorted(value)}", path=path)
-            return self.tagged([check_query(value["tags"], path + ("tags",))], path)[0]
-        return np.array([self.node(value, path)], dtype=np.int64)
-
     def tagged(self, queries: list[TagQuery], path: tuple) -> list[np.ndarray]:
         """For each tag query, the nodes nearest to its matching features."""
         source = self.ts.meta.get("source")
@@ -128,7 +120,7 @@ class NodeResolver:
         raise ProblemError(f"node {value!r} is not in the graph{hint}", path=path)
 
     def _feature_key(self, source: str, query: TagQuery) -> str:
-        return self.cache.key("features", [source], query=query, crs=self.ts.meta.get("crs"))
+        return self.cache.key("features", [source], query=query, kind=self.ts.kind)
 
     def _cached_features(self, source: str, query: TagQuery) -> np.ndarray | None:
         if self.cache is None:
@@ -160,10 +152,12 @@ def resolve_labels(resolver: NodeResolver, spec: Any, path: tuple) -> dict[str, 
         entries = entries if isinstance(entries, list) else [entries]
         for i, entry in enumerate(entries):
             where = path + (prop, i)
-            if isinstance(entry, dict) and set(entry) == {"tags"}:
+            if isinstance(entry, dict) and "tags" in entry:
+                if set(entry) != {"tags"}:
+                    raise ProblemError(f"a tag entry has only the key 'tags', got {sorted(entry)}", path=where)
                 queries.append((prop, where, check_query(entry["tags"], where + ("tags",))))
             else:
-                parts[prop].append(resolver.nodes(entry, where))
+                parts[prop].append(np.array([resolver.node(entry, where)], dtype=np.int64))
     if queries:
         found = resolver.tagged([q for _, _, q in queries], path)
         for (prop, where, query), nodes in zip(queries, found):

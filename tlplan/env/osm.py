@@ -57,9 +57,7 @@ def load_osm(spec: dict, base_dir: Path, cache: GraphCache, path: tuple = ("envi
         return download_place(spec["place"], network_type, cache, path + ("place",))
     file = resolve_file(spec["file"], base_dir, path + ("file",))
     key = cache.key("osm", [file], network_type=network_type, osmnx=importlib.metadata.version("osmnx"))
-    ts = cache.transition_system(key, lambda: read_osm(file, network_type))
-    ts.meta["source"] = str(file)  # the entry may have been cached from another path
-    return ts
+    return cache.transition_system(key, lambda: read_osm(file, network_type), source=str(file))
 
 
 def read_osm(file: Path, network_type: str = "drive") -> TransitionSystem:
