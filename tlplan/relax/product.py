@@ -182,7 +182,7 @@ def relaxed_product(dfa: DFA, wfse: WFSE) -> RelaxedAutomaton:
 def _explore(dfa: DFA, wfse: WFSE) -> tuple[list[tuple[str, int]], list[tuple]]:
     """Every reachable ``(z, s)`` (BFS order) and edges ``(src, dst, guard, weight, eps, rule)``."""
     edits_from: dict[str, list] = {z: [] for z in wfse.states}
-    for t in wfse.edits:
+    for t in wfse.transitions:
         edits_from[t.src].append(t)
     guards = _EditedGuards(dfa)
     number = {(wfse.initial, dfa.initial): 0}

@@ -59,6 +59,14 @@ class Rule:
             raise RelaxationError(f"rule {self.name}: cost must be a finite number >= 0, not {self.cost}")
         object.__setattr__(self, "cost", float(self.cost))
 
+    @classmethod
+    def from_dict(cls, spec: Mapping[str, Any]) -> "Rule":
+        """A rule from ``{"from": a | None, "to": b | None, "cost": w}`` (a problem file's entry)."""
+        if not isinstance(spec, Mapping):
+            raise RelaxationError(f"a rule must be a mapping {{from, to, cost}}, not {spec!r}")
+        _check_keys(spec, {"from", "to", "cost"}, {"cost"}, "rule")
+        return cls(spec.get("from"), spec.get("to"), spec["cost"])
+
     @property
     def kind(self) -> str:
         """``"substitution"``, ``"deletion"`` or ``"insertion"``."""
@@ -119,14 +127,14 @@ class EditTransition:
 class WFSE:
     """A weighted finite state edit system (the paper's Definition 3).
 
-    Only the edits are stored: every state also has a zero-cost
-    pass-through self-loop, added by the product, never listed here.
+    Only the edits are stored in ``transitions``: every state also has a
+    zero-cost pass-through self-loop, added by the product, never listed here.
     """
 
     states: tuple[str, ...]
     initial: str
     final: frozenset
-    edits: tuple[EditTransition, ...]
+    transitions: tuple[EditTransition, ...]
 
     @classmethod
     def from_rules(cls, rules: Sequence[Rule]) -> "WFSE":
@@ -154,13 +162,13 @@ class WFSE:
         states = _state_names(spec["states"])
         initial = _known_state(spec["initial"], states, "initial")
         final = frozenset(_known_state(z, states, "final") for z in _as_list(spec.get("final", states), "final"))
-        edits = tuple(_edit(t, states, i) for i, t in enumerate(_as_list(spec.get("transitions", []), "transitions")))
-        return cls(states, initial, final, edits)
+        listed = _as_list(spec.get("transitions", []), "transitions")
+        return cls(states, initial, final, tuple(_edit(t, states, i) for i, t in enumerate(listed)))
 
     @property
     def rules(self) -> tuple[Rule, ...]:
         """The distinct rules of the edits, in order of first use."""
-        return tuple(dict.fromkeys(e.rule for e in self.edits))
+        return tuple(dict.fromkeys(t.rule for t in self.transitions))
 
     @property
     def props(self) -> tuple[str, ...]:
@@ -211,7 +219,7 @@ def _edit(t: Any, states: tuple[str, ...], i: int) -> EditTransition:
         raise RelaxationError(f"{what} must be a mapping, not {t!r}")
     _check_keys(t, {"src", "dst", "from", "to", "cost"}, {"src", "dst", "cost"}, what)
     try:
-        rule = Rule(t.get("from"), t.get("to"), t["cost"])
+        rule = Rule.from_dict({k: v for k, v in t.items() if k in ("from", "to", "cost")})
     except RelaxationError as exc:
         raise RelaxationError(f"{what}: {exc}") from None
     return EditTransition(_known_state(t["src"], states, f"transitions[{i}].src"),
