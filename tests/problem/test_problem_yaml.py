@@ -138,3 +138,13 @@ def test_bare_word_boolean_hint(files, base):
 
 def test_bad_explicit_scalar_tag(files):
     assert files.error("a: !!int xyz\n") == "problem.yaml:1: malformed YAML: cannot read 'xyz' as !!int"
+
+
+def test_libyaml_and_pure_python_agree(monkeypatch, base):
+    import tlplan.schema as schema
+
+    text = base + "x: &a {p: [1, 'two', 3.5, null, yes, 1e3]}\ny:\n  <<: *a\n  q: |\n    block\n"
+    fast = parse_yaml(text)
+    monkeypatch.setattr(schema, "_FAST_LOADER", None)
+    slow = parse_yaml(text)
+    assert (fast.data, fast.lines, fast.raw) == (slow.data, slow.lines, slow.raw)
