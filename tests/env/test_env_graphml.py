@@ -1,5 +1,4 @@
 import networkx as nx
-import numpy as np
 import osmnx
 import pytest
 from conftest import arc_set, osm_file
