@@ -361,14 +361,33 @@ def check_cosafe(f: Formula, text: str) -> Formula:
     nnf = to_nnf(f)
     bad = _first_not_cosafe(nnf)
     if bad is not None:
-        start, end = bad.span
+        start, end = _unwrapped(text, *bad.span)
         quoted = text[start:end]
-        meaning = to_text(bad)
-        note = "" if meaning == quoted else f"in negation normal form: {meaning}; "
+        note = "" if parse(quoted) == bad else f"in negation normal form: {to_text(bad)}; "
         raise NotCoSafeError(
             f"not syntactically co-safe: {quoted!r} ({note}{_WHY[bad.op]}; {_ALLOWED})", text, start
         )
     return nnf
+
+
+def _unwrapped(text: str, start: int, end: int) -> tuple[int, int]:
+    """The span without parentheses enclosing all of it."""
+    while text[start] == "(" and text[end - 1] == ")" and _closing_paren(text, start) == end - 1:
+        start, end = start + 1, end - 1
+        while text[start].isspace():
+            start += 1
+        while text[end - 1].isspace():
+            end -= 1
+    return start, end
+
+
+def _closing_paren(text: str, open_at: int) -> int:
+    depth = 0
+    for i in range(open_at, len(text)):
+        depth += {"(": 1, ")": -1}.get(text[i], 0)
+        if depth == 0:
+            return i
+    return -1
 
 
 def _check_iff(f: Formula, text: str) -> None:

@@ -1,0 +1,143 @@
+"""Parsing Spot syntax, spans and carets, negation normal form, co-safety."""
+
+from __future__ import annotations
+
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from tlplan.errors import FormulaSyntaxError, NotCoSafeError
+from tlplan.logic.formula import Atom, Binary, Const, Unary, atoms, check_cosafe, parse, to_nnf, to_text
+
+
+@pytest.mark.parametrize("text, expected", [
+    # unary operators bind tightest
+    ("F a & b", "(F a) & b"),
+    ("!a U b", "(!a) U b"),
+    ("X a U b", "(X a) U b"),
+    # U R W M bind tighter than &, and are right-associative
+    ("a U b & c", "(a U b) & c"),
+    ("a U b U c", "a U (b U c)"),
+    ("a R b M c W d", "a R (b M (c W d))"),
+    # & tighter than |, | tighter than -> and <->, which are right-associative
+    ("a | b & c", "a | (b & c)"),
+    ("a -> b | c", "a -> (b | c)"),
+    ("a -> b -> c", "a -> (b -> c)"),
+    ("a <-> b -> c", "a <-> (b -> c)"),
+    ("a & b & c", "(a & b) & c"),
+    # alternative spellings
+    ("<> a && [] b || c", "((F a) & (G b)) | c"),
+    ("GFa", "G (F a)"),
+    ("1 & 0 | true & false", "(true & false) | (true & false)"),
+])
+def test_precedence(text, expected):
+    assert parse(text) == parse(expected)
+
+
+def test_printing_round_trips():
+    for text in ["F bread_s & F ice_cream_s", "!a U b -> c", "(a | b) & c", "X (a U b)", "!(a & b)"]:
+        assert parse(to_text(parse(text))) == parse(text)
+    assert to_text(parse("a & (b | c)")) == "a & (b | c)"
+
+
+def test_spans_cover_the_users_text():
+    text = "F (a & X b) | c"
+    f = parse(text)
+    assert f.span == (0, len(text))
+    assert text[slice(*f.left.span)] == "F (a & X b)"
+    assert text[slice(*f.left.arg.span)] == "(a & X b)"
+    assert f.right == Atom("c") and f.right.span == (14, 15)
+
+
+def test_atoms():
+    assert atoms(parse("F (lunch & F groceries) | X lunch")) == ("groceries", "lunch")
+
+
+@pytest.mark.parametrize("text, column, words", [
+    ("a &", 3, "missing operand"),
+    ("& a", 0, "missing operand"),
+    ("(a | b", 0, "unbalanced '('"),
+    ("a | b)", 5, "unbalanced ')'"),
+    ("a $ b", 2, "unexpected character"),
+    ("a b", 2, "expected an operator"),
+    ("", 0, "empty formula"),
+    ("F", 1, "missing operand"),
+    ("Ab", 0, "unexpected character"),
+    ("F (a U)", 6, "missing operand"),
+])
+def test_syntax_errors_point_at_the_column(text, column, words):
+    with pytest.raises(FormulaSyntaxError) as info:
+        parse(text)
+    err = info.value
+    assert err.column == column and words in err.reason
+    lines = str(err).splitlines()
+    assert lines[1].strip() == text.strip() and lines[2].index("^") - 2 == column
+
+
+def test_nnf_pushes_negations_to_atoms():
+    cases = {
+        "!F a": "G !a", "!G a": "F !a", "!(a U b)": "!a R !b", "!(a R b)": "!a U !b",
+        "!(a W b)": "!a M !b", "!(a M b)": "!a W !b", "!(a & b)": "!a | !b", "!!a": "a",
+        "a -> b": "!a | b", "!(a -> b)": "a & !b", "!true": "false",
+    }
+    for text, expected in cases.items():
+        assert to_nnf(parse(text)) == parse(expected), text
+    weak = to_nnf(parse("!X a"))
+    assert weak == Unary("WX", Unary("!", Atom("a")))
+
+
+@pytest.mark.parametrize("text", [
+    "F bread_s & F ice_cream_s",
+    "F a & F (b & F c) & F (d & F e) & F h & (!i U h)",
+    "a M b", "X X a", "!(G a)", "!(a R b)", "(a <-> b) U c", "a -> F b", "!(a | !F b)", "true", "false",
+])
+def test_cosafe_formulas_pass(text):
+    nnf = check_cosafe(parse(text), text)
+    assert nnf == to_nnf(parse(text))
+
+
+@pytest.mark.parametrize("text, quoted, column", [
+    ("F a & G b", "G b", 6),
+    ("F a & !F b", "!F b", 6),
+    ("a W b", "a W b", 0),
+    ("F (a R b)", "a R b", 3),
+    ("F a & !X b", "!X b", 6),
+    ("!(a -> F b)", "F b", 7),
+    ("F a <-> b", "F a <-> b", 0),
+    ("!(!G a)", "!(!G a)", 0),
+])
+def test_not_cosafe_names_the_subformula_as_written(text, quoted, column):
+    with pytest.raises(NotCoSafeError) as info:
+        check_cosafe(parse(text), text)
+    err = info.value
+    assert err.reason.startswith(f"not syntactically co-safe: {quoted!r}")
+    assert err.column == column
+    assert str(err).splitlines()[2].index("^") - 2 == column
+
+
+def test_not_cosafe_message_explains():
+    with pytest.raises(NotCoSafeError, match=r"'G a' \(G is not allowed"):
+        check_cosafe(parse("G a"), "G a")
+    with pytest.raises(NotCoSafeError, match="in negation normal form: G !a"):
+        check_cosafe(parse("!F a"), "!F a")
+
+
+def test_equality_ignores_spans():
+    assert parse("a&b") == parse("  a  &  b ") == Binary("&", Atom("a"), Atom("b"))
+    assert parse("(true)") == Const(True)
+
+
+TOKENS = ["a", "b", "foo_1", "true", "0", "1", "!", "&", "&&", "|", "||", "->", "<->", "X", "F", "G",
+          "U", "R", "W", "M", "<>", "[]", "(", ")", " ", "$", "A", "-", "<", "2", "_x"]
+
+
+@settings(max_examples=400, deadline=None)
+@given(st.lists(st.sampled_from(TOKENS), max_size=14).map("".join) | st.text(max_size=12))
+def test_parser_fuzz_raises_only_formula_errors(text):
+    try:
+        f = parse(text)
+        check_cosafe(f, text)
+    except (FormulaSyntaxError, NotCoSafeError) as err:
+        assert 0 <= err.column <= len(text)
+    else:
+        assert parse(to_text(f)) == f
