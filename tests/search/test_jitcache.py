@@ -5,6 +5,8 @@ from __future__ import annotations
 import os
 from pathlib import Path
 
+from numba.core import config
+
 from tlplan.search import jitcache
 
 
@@ -23,3 +25,5 @@ def test_configure_sets_the_cache_dir_unless_chosen(monkeypatch, tmp_path):
     monkeypatch.delenv("NUMBA_CACHE_DIR")
     jitcache.configure()
     assert os.environ["NUMBA_CACHE_DIR"] == str(tmp_path / "tlplan" / "numba")
+    monkeypatch.undo()
+    config.reload_config()  # numba re-read the variable: point it back for the tests that follow
