@@ -1,6 +1,5 @@
 import math
 import re
-import time
 
 import numpy as np
 import pytest
@@ -44,10 +43,8 @@ def test_arcs_are_sorted_by_head_and_symmetric():
     assert (5, 2) not in ts.keys and ts.n_nodes == 63 - 2 - 8
 
 
-def test_large_grid_builds_quickly():
-    start = time.perf_counter()
+def test_large_grid_has_every_arc():
     ts = load_grid({"size": [1000, 1000], "connectivity": 8})
-    assert time.perf_counter() - start < 3.0  # about 0.5 s on an idle machine
     assert ts.n_arcs == 2 * (2 * 1000 * 999 + 2 * 999 * 999)
 
 

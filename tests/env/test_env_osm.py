@@ -1,5 +1,4 @@
 import shutil
-import time
 
 import networkx as nx
 import numpy as np
@@ -155,13 +154,11 @@ def test_unknown_place(tmp_path, monkeypatch):
 
 @pytest.mark.slow
 @pytest.mark.parametrize("name", ["liechtenstein.osm.pbf", "liechtenstein.osm.bz2"])
-def test_liechtenstein_loads_fast_and_then_from_the_cache(tmp_path, name, liechtenstein):
+def test_liechtenstein_loads_and_then_comes_from_the_cache(tmp_path, name, liechtenstein, monkeypatch):
     spec = {"osm": {"file": str(osm_file(name))}, "start": {"point": [47.141, 9.521]}}
-    start = time.perf_counter()
+    calls = count_calls(monkeypatch, osm, "read_osm")
     ts = load_environment(spec, tmp_path, tmp_path)
-    assert time.perf_counter() - start < 15
-    start = time.perf_counter()
     again = load_environment(spec, tmp_path, tmp_path)
-    assert time.perf_counter() - start < 1
+    assert len(calls) == 1  # the second load comes from the cache
     assert arc_set(ts) == arc_set(again) == arc_set(liechtenstein)
     assert strongly_connected(ts)

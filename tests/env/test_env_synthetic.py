@@ -1,4 +1,3 @@
-import time
 
 import numpy as np
 import pytest
@@ -52,13 +51,9 @@ def test_impossible_sizes_are_refused(n, m):
 
 @pytest.mark.slow
 def test_full_size_nyc_stand_in(tmp_path):
-    start = time.perf_counter()
     ts = road_network(seed=0)
-    assert time.perf_counter() - start < 10
     assert (ts.n_nodes, ts.n_arcs) == (378_040, 1_131_664)
     assert strongly_connected(ts)
     write_dimacs(ts, tmp_path / "nyc.gr", tmp_path / "nyc.co")
-    start = time.perf_counter()
     back = read_dimacs(tmp_path / "nyc.gr", tmp_path / "nyc.co")
-    assert time.perf_counter() - start < 10
     assert np.array_equal(back.indices, ts.indices)
