@@ -65,8 +65,8 @@ class DFA:
     def accepts(self, word: Sequence[Iterable[str]]) -> bool:
         """Whether the run on ``word`` ends in an accepting state.
 
-        The empty word is accepted only when the initial state is accepting
-        (a formula that every non-empty word satisfies, such as ``true``).
+        The empty word is accepted only when the initial state is accepting,
+        which never happens for a translated formula (LTLf words are non-empty).
         """
         s: int | None = self.initial
         for letter in word:

@@ -17,7 +17,10 @@ intersecting guards.  Progression, finite traces with strong next::
     prog(F f) = prog(f) | F f        prog(f U g) = prog(g) | prog(f) & (f U g)
     prog(f M g) = prog(f) & prog(g) | prog(g) & (f M g)
 
-The residual ``true`` is accepting and absorbing.  The automaton is then
+The residual ``true`` (nothing left to do) is accepting and absorbing; it is
+not the residual of ``X true``, which still needs a letter.  The initial
+residual is the formula as an obligation on a non-empty word, so the empty
+word is never accepted.  The automaton is then
 trimmed and minimised (:meth:`tlplan.logic.dfa.DFA.minimise`).
 
 Examples
@@ -43,6 +46,10 @@ from tlplan.logic.formula import Atom, Binary, Const, Formula, Unary, check_cosa
 Residual = frozenset
 RES_TRUE: Residual = frozenset({frozenset()})
 RES_FALSE: Residual = frozenset()
+# "Some letter follows": the residual of X true.  It differs from RES_TRUE
+# (done, accepting), since strong next needs one more letter; the constant
+# true, used as an element, means exactly that.
+RES_MORE: Residual = frozenset({frozenset({0})})
 Partition = dict  # Residual -> BDD guard, cells with the false residual left out
 
 T_TRUE, T_FALSE = 0, 1  # term ids of the constants
@@ -197,6 +204,11 @@ class _Progression:
             self._residual_of[t] = r
         return r
 
+    def obligation(self, t: int) -> Residual:
+        """The residual of "term ``t`` holds from the next letter on" (a letter must come)."""
+        r = self.residual(t)
+        return RES_MORE if r == RES_TRUE else r
+
     def simplified(self, residual: Residual) -> Residual:
         """``residual`` without the conjuncts and disjuncts that others make redundant.
 
@@ -272,7 +284,7 @@ class _Progression:
         if kind == "lit":
             return {RES_TRUE: self.bdd.literal(key[1], key[2])}
         if kind == "X":
-            return {self.residual(key[1]): TRUE}
+            return {self.obligation(key[1]): TRUE}
         if kind in ("&", "|"):
             combine = self.and_partitions if kind == "&" else self.or_partitions
             parts = [self.partition(c) for c in key[1]]
@@ -332,7 +344,7 @@ class _Progression:
     # -- exploration -------------------------------------------------------
 
     def dfa(self) -> DFA:
-        initial = self.simplified(self.residual(self.root))
+        initial = self.simplified(self.obligation(self.root))
         number = {initial: 0}
         order = [initial]
         transitions = []
@@ -350,8 +362,9 @@ class _Progression:
         return dfa.minimise()
 
     def residual_text(self, residual: Residual) -> str:
-        if not residual:
-            return "false"
+        """The residual in Spot syntax; ``accepted`` for the accepting one."""
+        if residual == RES_TRUE:
+            return "accepted"
         terms = []
         for conj in sorted(residual, key=sorted):
             texts = [self.term_text(e, nested=len(conj) > 1 or len(residual) > 1) for e in sorted(conj)]

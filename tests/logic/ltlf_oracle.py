@@ -1,0 +1,48 @@
+"""A direct, slow LTLf evaluator (finite traces, strong X): the tests' oracle."""
+
+from __future__ import annotations
+
+from tlplan.logic.formula import Atom, Binary, Const, Formula, Unary
+
+
+def holds(f: Formula, word: list, i: int = 0) -> bool:
+    """Whether the non-empty finite ``word`` satisfies ``f`` from position ``i``."""
+    n = len(word)
+    if isinstance(f, Const):
+        return f.value
+    if isinstance(f, Atom):
+        return f.name in word[i]
+    if isinstance(f, Unary):
+        if f.op == "!":
+            return not holds(f.arg, word, i)
+        if f.op == "X":
+            return i + 1 < n and holds(f.arg, word, i + 1)
+        if f.op == "WX":
+            return i + 1 >= n or holds(f.arg, word, i + 1)
+        if f.op == "F":
+            return any(holds(f.arg, word, j) for j in range(i, n))
+        return all(holds(f.arg, word, j) for j in range(i, n))  # G
+    left = lambda j: holds(f.left, word, j)  # noqa: E731
+    right = lambda j: holds(f.right, word, j)  # noqa: E731
+    if f.op == "&":
+        return left(i) and right(i)
+    if f.op == "|":
+        return left(i) or right(i)
+    if f.op == "->":
+        return not left(i) or right(i)
+    if f.op == "<->":
+        return left(i) == right(i)
+    if f.op == "U":
+        return any(right(j) and all(left(k) for k in range(i, j)) for j in range(i, n))
+    if f.op == "M":
+        return any(left(j) and right(j) and all(right(k) for k in range(i, j)) for j in range(i, n))
+    if f.op == "R":
+        return not any(not right(j) and all(not left(k) for k in range(i, j)) for j in range(i, n))
+    # W: a U b, or a holds to the end
+    return any(right(j) and all(left(k) for k in range(i, j)) for j in range(i, n)) or all(
+        left(j) for j in range(i, n))
+
+
+def some_prefix_holds(f: Formula, word: list) -> bool:
+    """The DFA language: some non-empty prefix of ``word`` satisfies ``f``."""
+    return any(holds(f, word[:k]) for k in range(1, len(word) + 1))
