@@ -11,7 +11,6 @@ from pathlib import Path
 
 from tlplan.env import load_environment
 from tlplan.env.ts import TransitionSystem
-from tlplan.errors import ProblemError
 from tlplan.logic.dfa import DFA
 from tlplan.problem import Problem
 from tlplan.relax.product import RelaxedAutomaton, relaxed_product
@@ -85,14 +84,9 @@ def run_search(
     """Search the product of a built problem with one engine and heuristic."""
     if heuristic == "paper" and gamma is None:
         gamma = planning.problem.gamma
-    try:
-        return solve(
-            planning.task,
-            heuristic=heuristic,
-            engine=engine,
-            gamma=gamma,
-            d_min=planning.pa.d_min(),
-            limits=limits,
-        )
-    except ValueError as err:  # an engine refusing an option combination
-        raise ProblemError(str(err)) from err
+    result = solve(planning.task, heuristic=heuristic, engine=engine, gamma=gamma,
+                   d_min=planning.pa.d_min(), limits=limits)
+    if result.limit == "interrupt":
+        # The kernel finishes its chunk on Ctrl-C; the run still ends as an interrupt (exit 130).
+        raise KeyboardInterrupt
+    return result

@@ -64,12 +64,12 @@ def describe_path(planning, result: SearchResult) -> dict:
             robot_letter = frozenset()
         spec_word.append(sorted_letter(pa.spec_letter(step.edge, robot_letter)))
         penalty += edge.weight
-        if edge.rule is not None:
+        if edge.rule_name is not None:
             relaxations.append(
                 {
                     "step": len(trajectory) - 1,
                     "node": json_key(ts.keys[step.node]),
-                    "rule": edge.rule,
+                    "rule": edge.rule_name,
                     "cost": float(edge.weight),
                 }
             )
