@@ -103,7 +103,7 @@ def _edited_word(wfse: WFSE, robot_word: list[frozenset], relaxations: list) -> 
     spec_word: list[frozenset] = []
     for step, letter in enumerate(robot_word):
         edits = [run.rule(r.get("rule")) for r in by_step.get(step, [])]
-        letter_edits = [e for e in edits if not e.is_deletion]
+        letter_edits = [e for e in edits if e.kind != "deletion"]
         if len(letter_edits) > 1:
             raise Violation(f"step {step}: more than one rule edits the same letter")
         if letter_edits:
@@ -111,7 +111,7 @@ def _edited_word(wfse: WFSE, robot_word: list[frozenset], relaxations: list) -> 
             run.take(letter_edits[0], step)
         else:
             spec_word.append(letter)
-        for e in (e for e in edits if e.is_deletion):
+        for e in (e for e in edits if e.kind == "deletion"):
             spec_word.append(frozenset([e.from_prop]))
             run.take(e, step)
     run.finish()

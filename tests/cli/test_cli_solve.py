@@ -89,7 +89,7 @@ def test_bad_input_is_a_message_and_exit_2(tlplan, tmp_path):
     run = tlplan("solve", problem)
     assert run.code == 2
     assert "Traceback" not in run.stderr
-    assert "bad.yaml:9: relaxations[0].cost: expected a number >= 0, got 'five'" in run.stderr
+    assert "bad.yaml:8: relaxations[0].cost: expected a number >= 0, got 'five'" in run.stderr
     assert run.stdout == ""
 
 
