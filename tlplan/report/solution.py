@@ -135,6 +135,28 @@ def _stats(planning, result: SearchResult, peak_rss_mb: float | None) -> dict:
     return stats
 
 
-def dumps(doc: dict) -> str:
-    """Serialise a document deterministically (fixed key order, no NaN)."""
-    return json.dumps(doc, indent=2, allow_nan=False) + "\n"
+#: A list or object whose one-line form fits in this many characters stays on one line.
+INLINE_WIDTH = 100
+
+
+def dumps(doc: Any) -> str:
+    """Serialise a document deterministically: fixed key order, no NaN, indented by 2,
+    with every list or object that fits on one line kept on one line (so a
+    trajectory is one entry per line).
+
+    >>> print(dumps({"cost": {"total": 3.0}, "trajectory": [[0, 0], [0, 1]]}), end="")
+    {"cost": {"total": 3.0}, "trajectory": [[0, 0], [0, 1]]}
+    """
+    return _dumps(doc, 0) + "\n"
+
+
+def _dumps(value: Any, depth: int) -> str:
+    flat = json.dumps(value, allow_nan=False)
+    if len(flat) + 2 * depth <= INLINE_WIDTH or not isinstance(value, (dict, list)) or not value:
+        return flat
+    pad, inner = "  " * depth, "  " * (depth + 1)
+    if isinstance(value, dict):
+        items = [f"{inner}{json.dumps(k)}: {_dumps(v, depth + 1)}" for k, v in value.items()]
+        return "{\n" + ",\n".join(items) + f"\n{pad}}}"
+    items = [f"{inner}{_dumps(v, depth + 1)}" for v in value]
+    return "[\n" + ",\n".join(items) + f"\n{pad}]"
