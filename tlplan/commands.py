@@ -69,8 +69,7 @@ def verify_command(problem_file: Path, solution_file: Path, cache_dir, quiet: bo
     import json
 
     from tlplan.errors import SolutionError
-    from tlplan.planner import build_automata
-    from tlplan.env import load_environment
+    from tlplan.planner import build_automata, load_env
     from tlplan.verify import Violation, verify_plan
 
     problem = load(problem_file, None, quiet=True)
@@ -81,8 +80,7 @@ def verify_command(problem_file: Path, solution_file: Path, cache_dir, quiet: bo
     if not isinstance(doc, dict):
         raise SolutionError(f"{solution_file}: expected a JSON object as written by `tlplan solve`")
     lam = doc.get("lambda", problem.lam)
-    with problem.located(("environment",)):
-        ts = load_environment(problem.environment, problem.base_dir, cache_dir)
+    ts = load_env(problem, cache_dir)
     dfa, wfse, _ = build_automata(problem)
     try:
         verify_plan(ts, dfa, wfse, float(lam), doc)

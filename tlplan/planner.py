@@ -60,11 +60,16 @@ def wfse_of(relaxations) -> WFSE:
     return WFSE.from_rules(rules)
 
 
+def load_env(problem: Problem, cache_dir: Path | None = None) -> TransitionSystem:
+    """The problem's environment; load errors point at its ``environment.<kind>`` line."""
+    with problem.located(("environment", problem.env_kind)):
+        return load_environment(problem.environment, problem.base_dir, cache_dir)
+
+
 def build(problem: Problem, cache_dir: Path | None = None) -> Planning:
     """Load the environment, build the automata and the product task."""
     t0 = time.perf_counter()
-    with problem.located(("environment",)):
-        ts = load_environment(problem.environment, problem.base_dir, cache_dir)
+    ts = load_env(problem, cache_dir)
     t1 = time.perf_counter()
     dfa, wfse, pa = build_automata(problem)
     node_letter, letters = ts.node_letters(pa.props)
