@@ -1,8 +1,30 @@
-"""A direct, slow LTLf evaluator (finite traces, strong X): the tests' oracle."""
+"""Test support: a direct, slow LTLf evaluator (finite traces, strong X) used
+as the oracle, and hypothesis strategies for random co-safe formulas."""
 
 from __future__ import annotations
 
+from hypothesis import strategies as st
+
 from tlplan.logic.formula import Atom, Binary, Const, Formula, Unary
+
+AP = ("a", "b", "c")
+
+_atom = st.sampled_from(AP).map(Atom)
+_literal = _atom | _atom.map(lambda a: Unary("!", a)) | st.booleans().map(Const)
+boolean_formulas = st.recursive(
+    _literal,
+    lambda sub: st.builds(Binary, st.sampled_from(["&", "|", "->", "<->"]), sub, sub)
+    | sub.map(lambda f: Unary("!", f)),
+    max_leaves=3,
+)
+cosafe_formulas = st.recursive(
+    boolean_formulas,
+    lambda sub: st.builds(Binary, st.sampled_from(["&", "|", "U", "M"]), sub, sub)
+    | st.builds(Unary, st.sampled_from(["X", "F"]), sub)
+    | st.builds(lambda b, f: Binary("->", b, f), boolean_formulas, sub),
+    max_leaves=7,
+)
+words = st.lists(st.frozensets(st.sampled_from(AP)), min_size=1, max_size=6)
 
 
 def holds(f: Formula, word: list, i: int = 0) -> bool:

@@ -98,7 +98,7 @@ def test_to_str_reparses_to_the_same_function(e):
 
 
 def _eval_boolean(f, letter) -> bool:
-    from tlplan.logic.formula import Atom, Binary, Const, Unary
+    from tlplan.logic.formula import Atom, Const, Unary
 
     if isinstance(f, Const):
         return f.value

@@ -9,13 +9,12 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from ltlf_oracle import some_prefix_holds
+from ltlf_support import cosafe_formulas, some_prefix_holds, words
 from tlplan.errors import NotCoSafeError, TlplanError
 from tlplan.logic.bdd import FALSE
-from tlplan.logic.formula import Atom, Binary, Const, Unary, parse, to_text
+from tlplan.logic.formula import parse, to_text
 from tlplan.logic.translate import translate
 
-AP = ("a", "b", "c")
 PAPER_FORMULAS = [
     "F bread_s & F ice_cream_s",
     "F a & F (b & F c) & F (d & F e) & F h & (!i U h)",
@@ -25,22 +24,9 @@ PAPER_FORMULAS = [
     "F a & F b & F c & F d & F e",
 ]
 
-atom = st.sampled_from(AP).map(Atom)
-literal = atom | atom.map(lambda a: Unary("!", a)) | st.booleans().map(Const)
-boolean = st.recursive(literal, lambda sub: st.builds(Binary, st.sampled_from(["&", "|", "->", "<->"]), sub, sub)
-                       | sub.map(lambda f: Unary("!", f)), max_leaves=3)
-cosafe = st.recursive(
-    boolean,
-    lambda sub: st.builds(Binary, st.sampled_from(["&", "|", "U", "M"]), sub, sub)
-    | st.builds(Unary, st.sampled_from(["X", "F"]), sub)
-    | st.builds(lambda b, f: Binary("->", b, f), boolean, sub),
-    max_leaves=7,
-)
-words = st.lists(st.frozensets(st.sampled_from(AP)), min_size=1, max_size=6)
-
 
 @settings(max_examples=300, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-@given(cosafe, st.lists(words, min_size=10, max_size=10))
+@given(cosafe_formulas, st.lists(words, min_size=10, max_size=10))
 def test_dfa_verdict_is_the_ltlf_verdict(f, sample):
     text = to_text(f)
     dfa = translate(text)
@@ -50,7 +36,7 @@ def test_dfa_verdict_is_the_ltlf_verdict(f, sample):
 
 
 @settings(max_examples=100, deadline=None)
-@given(cosafe)
+@given(cosafe_formulas)
 def test_dfa_is_deterministic_trimmed_and_absorbing(f):
     dfa = translate(to_text(f))
     assert dfa.is_deterministic()

@@ -169,7 +169,7 @@ class DFA:
                         order.append(d)
                         queue.append(d)
             edges += ((number[c], g, number[d]) for d, g in into.items())
-        accepting = {number[cls[s]] for s in self.accepting if s in cls}
+        accepting = {number[cls[s]] for s in self.accepting if cls.get(s) in number}
         names = [self.names[members[c]] for c in order] if self.names else None
         return DFA(self.ap, self.bdd, len(order), 0, frozenset(accepting), sorted(edges, key=_src_dst), names)
 

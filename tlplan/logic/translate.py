@@ -39,7 +39,7 @@ from typing import Union
 from tlplan.errors import TlplanError
 from tlplan.logic.bdd import BDD, FALSE, TRUE
 from tlplan.logic.dfa import DFA
-from tlplan.logic.formula import Atom, Binary, Const, Formula, Unary, check_cosafe, parse, to_text
+from tlplan.logic.formula import Atom, Const, Formula, Unary, check_cosafe, parse, to_text
 
 # A residual: a set of conjunctions (frozensets of element ids); the empty set
 # is false, the set holding the empty conjunction is true.
