@@ -25,17 +25,19 @@ FORMULAS = [
     "F (a & X (b M c))",
     "F a & F (b & F c) & (!k U a)",
 ]
+NEED_C = [f for f in FORMULAS if "F c" in f or "M c" in f]
 PROPS = ["a", "b", "c", "k", "j"]
 EXACT = [("kernel", "zero"), ("kernel", "admissible"), ("reference", "zero"), ("reference", "admissible")]
 
 
 @st.composite
-def problems(draw):
+def problems(draw, without_c: bool = False):
+    """Random grid problems; ``without_c``: c occurs nowhere and a rule stands in for it."""
     rows, cols = draw(st.integers(2, 6)), draw(st.integers(2, 6))
     cell = st.tuples(st.integers(0, rows - 1), st.integers(0, cols - 1)).map(list)
     # a and b always occur; c, k and j may not, which is what the relaxations are for
     labels = {p: draw(st.lists(cell, min_size=int(p in "ab"), max_size=2)) for p in PROPS}
-    labels = {p: cells for p, cells in labels.items() if cells}
+    labels = {p: cells for p, cells in labels.items() if cells and not (without_c and p == "c")}
     rule = st.fixed_dictionaries({
         "from": st.sampled_from(["a", "b", "c", None]),
         "to": st.sampled_from(["k", "j", None]),
@@ -47,8 +49,10 @@ def problems(draw):
             "labels": labels,
             "start": draw(cell),
         },
-        "formula": draw(st.sampled_from(FORMULAS)),
-        "relaxations": draw(st.lists(rule, max_size=3, unique_by=lambda r: (r["from"], r["to"]))),
+        "formula": draw(st.sampled_from(NEED_C if without_c else FORMULAS)),
+        "relaxations": draw(st.lists(rule, min_size=int(without_c), max_size=3,
+                                     unique_by=lambda r: (r["from"], r["to"]))
+                            .map(lambda rules: rules + [{"from": "c", "to": None, "cost": 4}] * without_c)),
         "lambda": draw(st.sampled_from([0.5, 1.0, 3.0])),
         "gamma": draw(st.sampled_from([0, 1, 5, 50])),
     }
@@ -66,7 +70,7 @@ def solved(planning, engine, heuristic):
 
 
 @settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
-@given(spec=problems())
+@given(spec=st.booleans().flatmap(problems))
 def test_exact_engines_agree_with_the_explicit_product_and_plans_verify(tmp_path, spec):
     planning = planned(tmp_path, spec)
     baseline, base_doc = solved(planning, "explicit", "zero")
