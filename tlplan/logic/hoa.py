@@ -194,6 +194,8 @@ class _HoaReader:
             if tok.text == "States:":
                 self.n_states = self.integer()
             elif tok.text == "Start:":
+                if starts:
+                    raise self.error("more than one Start: state (deterministic automata only)", tok)
                 starts.append(self.state_number())
                 if self.peek.text == "&":
                     raise self.error("alternating automata (conjunctive Start:) are not supported")
@@ -206,8 +208,8 @@ class _HoaReader:
                 self.read_acceptance(tok)
             else:
                 self.skip_values()
-        if len(starts) != 1:
-            raise self.error("expected exactly one Start: state (deterministic automata only)")
+        if not starts:
+            raise self.error("missing Start: state")
         return starts[0]
 
     def skip_values(self) -> None:
@@ -298,13 +300,13 @@ class _HoaReader:
         """Read an optional ``{...}`` acceptance-set list; True if it holds set 0."""
         if self.peek.text != "{":
             return False
-        self.advance()
+        opening = self.advance()
         sets = []
         while self.peek.kind == "int":
             sets.append(self.integer())
         self.expect("punct", "}")
         if any(m != 0 for m in sets):
-            raise self.error(f"acceptance set {max(sets)} is not declared (Büchi has set 0 only)")
+            raise self.error(f"acceptance set {max(sets)} is not declared (Büchi has set 0 only)", opening)
         return bool(sets)
 
     def edge(self, src: int) -> tuple[int, int, int, bool]:
