@@ -8,6 +8,14 @@ from hypothesis import strategies as st
 from tlplan.logic.formula import Atom, Binary, Const, Formula, Unary
 
 AP = ("a", "b", "c")
+PAPER_FORMULAS = [
+    "F bread_s & F ice_cream_s",  # Example 1
+    "F a & F (b & F c) & F (d & F e) & F h & (!i U h)",  # Section IV-A
+    "F (groceries & F (fuel & F bakery))",  # phi1
+    "(F lunch & F (groceries | coffee) & F bakery) | (F fuel & F (breakfast & F bookstore))",  # phi2
+    "F lunch & F (groceries & F coffee) & F bakery & F (fuel & F (breakfast & F bookstore)) & (!rest U bakery)",
+    "F a & F b & F c & F d & F e",
+]
 
 _atom = st.sampled_from(AP).map(Atom)
 _literal = _atom | _atom.map(lambda a: Unary("!", a)) | st.booleans().map(Const)

@@ -40,6 +40,13 @@ def build(bdd: BDD, e) -> int:
     return op(build(bdd, e[1]), build(bdd, e[2]))
 
 
+def built(e) -> tuple[BDD, int]:
+    """A manager over NAMES and the node of expression ``e`` in it."""
+    bdd = BDD()
+    bdd.declare(*NAMES)
+    return bdd, build(bdd, e)
+
+
 def value(e, letter) -> bool:
     if isinstance(e, bool):
         return e
@@ -64,9 +71,7 @@ def test_equal_functions_are_equal_nodes(e1, e2):
 @settings(max_examples=100, deadline=None)
 @given(expressions)
 def test_cubes_are_a_disjoint_cover(e):
-    bdd = BDD()
-    bdd.declare(*NAMES)
-    u = build(bdd, e)
+    bdd, u = built(e)
     cubes = [bdd.cube(c) for c in bdd.cubes(u)]
     assert bdd.disjoin(cubes) == u
     for c1, c2 in itertools.combinations(cubes, 2):
@@ -76,9 +81,8 @@ def test_cubes_are_a_disjoint_cover(e):
 @settings(max_examples=100, deadline=None)
 @given(expressions, st.dictionaries(st.sampled_from(NAMES), st.booleans()))
 def test_restrict_fixes_variables(e, fixed):
-    bdd = BDD()
-    bdd.declare(*NAMES)
-    u = bdd.restrict(build(bdd, e), fixed)
+    bdd, built_u = built(e)
+    u = bdd.restrict(built_u, fixed)
     assert not (bdd.support(u) & set(fixed))
     for letter in letters():
         edited = {n for n in NAMES if fixed.get(n, n in letter)}
@@ -90,9 +94,7 @@ def test_restrict_fixes_variables(e, fixed):
 def test_to_str_reparses_to_the_same_function(e):
     from tlplan.logic.formula import parse
 
-    bdd = BDD()
-    bdd.declare(*NAMES)
-    u = build(bdd, e)
+    bdd, u = built(e)
     back = parse(bdd.to_str(u))
     assert all(bdd.evaluate(u, letter) == _eval_boolean(back, letter) for letter in letters())
 

@@ -18,7 +18,7 @@ import subprocess
 import pytest
 from hypothesis import HealthCheck, given, settings
 
-from ltlf_support import cosafe_formulas
+from ltlf_support import PAPER_FORMULAS, cosafe_formulas
 
 from tlplan.logic.bdd import BDD
 from tlplan.logic.dfa import DFA
@@ -30,14 +30,7 @@ pytestmark = [
     pytest.mark.skipif(shutil.which("mona") is None, reason="the mona binary is not installed"),
 ]
 
-CORPUS = [
-    # the paper
-    "F bread_s & F ice_cream_s",
-    "F a & F (b & F c) & F (d & F e) & F h & (!i U h)",
-    "F (groceries & F (fuel & F bakery))",
-    "(F lunch & F (groceries | coffee) & F bakery) | (F fuel & F (breakfast & F bookstore))",
-    "F lunch & F (groceries & F coffee) & F bakery & F (fuel & F (breakfast & F bookstore)) & (!rest U bakery)",
-    "F a & F b & F c & F d & F e",
+CORPUS = PAPER_FORMULAS + [
     # X
     "X a", "X X a", "X (a & X b)", "X a | X X b", "F (a & X !b)", "a & X (b | X c)", "X (a U b)",
     # U and M

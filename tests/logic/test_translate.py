@@ -9,20 +9,12 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from ltlf_support import cosafe_formulas, some_prefix_holds, words
+from ltlf_support import PAPER_FORMULAS, cosafe_formulas, some_prefix_holds, words
 from tlplan.errors import NotCoSafeError, TlplanError
 from tlplan.logic.bdd import FALSE
 from tlplan.logic.formula import parse, to_text
 from tlplan.logic.translate import translate
 
-PAPER_FORMULAS = [
-    "F bread_s & F ice_cream_s",
-    "F a & F (b & F c) & F (d & F e) & F h & (!i U h)",
-    "F (groceries & F (fuel & F bakery))",
-    "(F lunch & F (groceries | coffee) & F bakery) | (F fuel & F (breakfast & F bookstore))",
-    "F lunch & F (groceries & F coffee) & F bakery & F (fuel & F (breakfast & F bookstore)) & (!rest U bakery)",
-    "F a & F b & F c & F d & F e",
-]
 
 
 @settings(max_examples=300, deadline=None, suppress_health_check=[HealthCheck.too_slow])

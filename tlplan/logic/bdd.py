@@ -100,37 +100,27 @@ class BDD:
     # -- connectives -------------------------------------------------------
 
     def apply_and(self, u: int, v: int) -> int:
-        if u == FALSE or v == FALSE:
-            return FALSE
-        if u == TRUE or u == v:
-            return v
-        if v == TRUE:
-            return u
-        if u > v:
-            u, v = v, u
-        key = (u, v)
-        r = self._and_cache.get(key)
-        if r is None:
-            level, (u0, u1), (v0, v1) = self._split(u, v)
-            r = self._mk(level, self.apply_and(u0, v0), self.apply_and(u1, v1))
-            self._and_cache[key] = r
-        return r
+        return self._apply(u, v, FALSE, self._and_cache)
 
     def apply_or(self, u: int, v: int) -> int:
-        if u == TRUE or v == TRUE:
-            return TRUE
-        if u == FALSE or u == v:
+        return self._apply(u, v, TRUE, self._or_cache)
+
+    def _apply(self, u: int, v: int, zero: int, cache: dict[tuple[int, int], int]) -> int:
+        """``u & v`` (``zero`` false) or ``u | v`` (``zero`` true): the absorbing constant."""
+        if u == zero or v == zero:
+            return zero
+        if u == 1 - zero or u == v:
             return v
-        if v == FALSE:
+        if v == 1 - zero:
             return u
         if u > v:
             u, v = v, u
         key = (u, v)
-        r = self._or_cache.get(key)
+        r = cache.get(key)
         if r is None:
             level, (u0, u1), (v0, v1) = self._split(u, v)
-            r = self._mk(level, self.apply_or(u0, v0), self.apply_or(u1, v1))
-            self._or_cache[key] = r
+            r = self._mk(level, self._apply(u0, v0, zero, cache), self._apply(u1, v1, zero, cache))
+            cache[key] = r
         return r
 
     def apply_not(self, u: int) -> int:

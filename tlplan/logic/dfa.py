@@ -13,6 +13,7 @@ from dataclasses import dataclass, field
 from typing import Iterable, Sequence
 
 from tlplan.logic.bdd import BDD, FALSE
+from tlplan.logic.graphs import coreachable
 
 
 @dataclass
@@ -105,17 +106,7 @@ class DFA:
         return self._renumbered(self._equivalence_classes(alive))
 
     def _coreachable(self) -> set[int]:
-        preds: list[list[int]] = [[] for _ in range(self.n_states)]
-        for src, _, dst in self.transitions:
-            preds[dst].append(src)
-        seen = set(self.accepting)
-        todo = list(seen)
-        while todo:
-            for p in preds[todo.pop()]:
-                if p not in seen:
-                    seen.add(p)
-                    todo.append(p)
-        return seen
+        return coreachable(self.n_states, ((src, dst) for src, _, dst in self.transitions), self.accepting)
 
     def _equivalence_classes(self, alive: set[int]) -> dict[int, int]:
         """Language-equivalence classes of the ``alive`` states (edges to other

@@ -237,17 +237,16 @@ class _HoaReader:
     # -- labels ------------------------------------------------------------
 
     def label(self) -> int:
-        u = self.conjunction()
-        while self.peek.text == "|":
-            self.advance()
-            u = self.bdd.apply_or(u, self.conjunction())
-        return u
+        return self._fold("|", self.conjunction, self.bdd.apply_or)
 
     def conjunction(self) -> int:
-        u = self.negation()
-        while self.peek.text == "&":
+        return self._fold("&", self.negation, self.bdd.apply_and)
+
+    def _fold(self, op: str, operand, combine) -> int:
+        u = operand()
+        while self.peek.text == op:
             self.advance()
-            u = self.bdd.apply_and(u, self.negation())
+            u = combine(u, operand())
         return u
 
     def negation(self) -> int:

@@ -30,7 +30,6 @@ Examples
 
 from __future__ import annotations
 
-from collections import deque
 from dataclasses import dataclass
 from typing import Iterable, Sequence
 
@@ -38,6 +37,7 @@ import numpy as np
 
 from tlplan.logic.bdd import FALSE, TRUE
 from tlplan.logic.dfa import DFA
+from tlplan.logic.graphs import backward_distances, coreachable
 from tlplan.relax.tables import LetterTables
 from tlplan.relax.wfse import WFSE, Rule
 
@@ -130,19 +130,7 @@ class RelaxedAutomaton:
         accepting states, ``inf`` for a state that cannot reach acceptance
         (only the initial state of an unsatisfiable specification).
         """
-        preds: list[list[int]] = [[] for _ in self.states]
-        for e in self.edges:
-            preds[e.dst].append(e.src)
-        dist = np.full(self.n_states, np.inf)
-        queue = deque(sorted(self.accepting))
-        dist[list(queue)] = 0.0
-        while queue:
-            q = queue.popleft()
-            for p in preds[q]:
-                if dist[p] == np.inf:
-                    dist[p] = dist[q] + 1
-                    queue.append(p)
-        return dist
+        return backward_distances(self.n_states, ((e.src, e.dst) for e in self.edges), self.accepting)
 
     def letter_tables(self, letters: Sequence[frozenset[str]]) -> LetterTables:
         """The PA restricted to the robot letters that occur in the environment.
@@ -175,7 +163,8 @@ def relaxed_product(dfa: DFA, wfse: WFSE) -> RelaxedAutomaton:
     """Build the trimmed relaxed specification automaton of ``dfa`` and ``wfse``."""
     dfa.bdd.declare(*wfse.props)
     raw_states, raw_edges = _explore(dfa, wfse)
-    keep = _coreachable(raw_states, raw_edges, dfa, wfse) | {0}
+    arcs = ((e[0], e[1]) for e in raw_edges)
+    keep = coreachable(len(raw_states), arcs, _accepting(raw_states, dfa, wfse)) | {0}
     return _renumbered(dfa, wfse, raw_states, raw_edges, keep)
 
 
@@ -230,18 +219,8 @@ class _EditedGuards:
         return r
 
 
-def _coreachable(states, edges, dfa: DFA, wfse: WFSE) -> set[int]:
-    preds: list[list[int]] = [[] for _ in states]
-    for src, dst, *_ in edges:
-        preds[dst].append(src)
-    seen = {q for q, (z, s) in enumerate(states) if z in wfse.final and s in dfa.accepting}
-    todo = list(seen)
-    while todo:
-        for p in preds[todo.pop()]:
-            if p not in seen:
-                seen.add(p)
-                todo.append(p)
-    return seen
+def _accepting(states: list[tuple[str, int]], dfa: DFA, wfse: WFSE) -> list[int]:
+    return [q for q, (z, s) in enumerate(states) if z in wfse.final and s in dfa.accepting]
 
 
 def _renumbered(dfa: DFA, wfse: WFSE, states, edges, keep: set[int]) -> RelaxedAutomaton:
@@ -258,5 +237,5 @@ def _renumbered(dfa: DFA, wfse: WFSE, states, edges, keep: set[int]) -> RelaxedA
                 number[e[1]] = len(order)
                 order.append(e[1])
     pa_edges = [PAEdge(number[q], number[e[1]], *e[2:]) for q in order for e in out[q]]
-    accepting = frozenset(number[q] for q in order if states[q][0] in wfse.final and states[q][1] in dfa.accepting)
+    accepting = frozenset(number[q] for q in _accepting(states, dfa, wfse) if q in number)
     return RelaxedAutomaton(dfa, wfse, [states[q] for q in order], 0, accepting, pa_edges)
