@@ -159,5 +159,91 @@ def bench(output, workdir, seed, names, city, sweep, time_limit, nodes):
         click.echo(text, nl=False)
 
 
+
+def report_options(command):
+    """Options of the commands that print rows of searches (sweep-gamma, study)."""
+    options = [
+        click.option("--engine", type=click.Choice(ENGINES), default="kernel", show_default=True,
+                     help="Search engine of every run."),
+        click.option("--lambda", "lam", type=click.FloatRange(min=0), default=None,
+                     help="Weight of the relaxation penalty (default: the problem's lambda:, else 1)."),
+        click.option("--csv", "csv_file", type=click.Path(dir_okay=False, path_type=Path), default=None,
+                     help="Also write the rows as CSV here."),
+        click.option("--plot", "plot_file", type=click.Path(dir_okay=False, path_type=Path), default=None,
+                     help="Also draw cost, runtime and nodes expanded as a PNG here."),
+        cache_option,
+        click.option("-q", "--quiet", is_flag=True, help="No progress bar, table or warnings on stderr."),
+    ]
+    for option in reversed(options):
+        command = option(command)
+    return command
+
+
+@main.command("sweep-gamma")
+@click.argument("problem_file", type=click.Path(dir_okay=False, path_type=Path))
+@click.option("--gammas", required=True, metavar="LIST",
+              help="Comma-separated gammas and start:stop:step ranges, e.g. 0,1,2,4 or 0:30000:500.")
+@report_options
+@user_errors
+def sweep_gamma(problem_file, gammas, engine, lam, csv_file, plot_file, cache_dir, quiet):
+    """Solve PROBLEM_FILE with h0, then with the paper heuristic at each gamma (the paper's Fig. 3).
+
+    Prints one row per search (J, relative error to h0, expanded, pushed,
+    runtime): a table on a terminal, else JSON.  Exit 3 if infeasible.
+    """
+    from tlplan.commands import sweep_gamma_command
+
+    sys.exit(sweep_gamma_command(problem_file, gammas, engine=engine, lam=lam, cache_dir=cache_dir,
+                                 csv_file=csv_file, plot_file=plot_file, quiet=quiet))
+
+
+@main.command()
+@click.argument("problem_file", type=click.Path(dir_okay=False, path_type=Path))
+@click.argument("solution_file", type=click.Path(dir_okay=False, path_type=Path))
+@click.option("-o", "--output", type=click.Path(dir_okay=False, path_type=Path), required=True,
+              help="The PNG to write.")
+@cache_option
+@user_errors
+def plot(problem_file, solution_file, output, cache_dir):
+    """Draw the plan in SOLUTION_FILE on the grid or road map of PROBLEM_FILE."""
+    from tlplan.commands import plot_command
+
+    sys.exit(plot_command(problem_file, solution_file, output, cache_dir))
+
+
+@main.group()
+def study():
+    """h0 against the paper heuristic over variants of a grid problem (the paper's Fig. 6)."""
+
+
+@study.command("random-labels")
+@click.argument("problem_file", type=click.Path(dir_okay=False, path_type=Path))
+@click.option("--seeds", required=True, metavar="LIST",
+              help="random_labels seeds: comma-separated integers and start:stop:step ranges, e.g. 1:20:1.")
+@click.option("--gamma", type=click.FloatRange(min=0), default=4, show_default=True, help="Scale of the paper heuristic.")
+@report_options
+@user_errors
+def study_random_labels(problem_file, seeds, gamma, engine, lam, csv_file, plot_file, cache_dir, quiet):
+    """Re-place PROBLEM_FILE's random_labels with each seed; solve with h0 and gamma*d_min (Fig. 6a)."""
+    from tlplan.commands import study_command
+
+    sys.exit(study_command("random-labels", problem_file, seeds, gamma=gamma, engine=engine, lam=lam,
+                           cache_dir=cache_dir, csv_file=csv_file, plot_file=plot_file, quiet=quiet))
+
+
+@study.command("env-size")
+@click.argument("problem_file", type=click.Path(dir_okay=False, path_type=Path))
+@click.option("--sizes", required=True, metavar="LIST",
+              help="Grid sides N (an N x N grid each): comma-separated integers and ranges, e.g. 5,10,20:170:30.")
+@click.option("--gamma", type=click.FloatRange(min=0), default=10, show_default=True, help="Scale of the paper heuristic.")
+@report_options
+@user_errors
+def study_env_size(problem_file, sizes, gamma, engine, lam, csv_file, plot_file, cache_dir, quiet):
+    """Resize PROBLEM_FILE's grid to each N x N; solve with h0 and gamma*d_min (Fig. 6b)."""
+    from tlplan.commands import study_command
+
+    sys.exit(study_command("env-size", problem_file, sizes, gamma=gamma, engine=engine, lam=lam,
+                           cache_dir=cache_dir, csv_file=csv_file, plot_file=plot_file, quiet=quiet))
+
 if __name__ == "__main__":
     main()

@@ -47,6 +47,10 @@ def solve_command(problem_file: Path, *, heuristic, engine, gamma, lam, time_lim
     problem = load(problem_file, lam, quiet)
     heuristic = heuristic or problem.heuristic or DEFAULT_HEURISTIC
     planning = build(problem, cache_dir)
+    if geojson is not None:
+        from tlplan.report.geojson import check_geographic
+
+        check_geographic(planning.ts)
     limits = Limits(time_s=time_limit, max_expanded=max_expanded, memory_mb=memory_limit)
     result = run_search(planning, heuristic, engine, gamma, limits)
     gamma_used = result.extra.get("gamma")
@@ -66,19 +70,11 @@ def solve_command(problem_file: Path, *, heuristic, engine, gamma, lam, time_lim
 
 def verify_command(problem_file: Path, solution_file: Path, cache_dir, quiet: bool) -> int:
     """``tlplan verify``: re-check a plan independently of the search; 0 valid, 1 not."""
-    import json
-
-    from tlplan.errors import SolutionError
     from tlplan.planner import build_automata, load_env
     from tlplan.verify import Violation, verify_plan
 
     problem = load(problem_file, None, quiet=True)
-    try:
-        doc = json.loads(Path(solution_file).read_text())
-    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as err:
-        raise SolutionError(f"{solution_file}: cannot read the solution: {err}") from err
-    if not isinstance(doc, dict):
-        raise SolutionError(f"{solution_file}: expected a JSON object as written by `tlplan solve`")
+    doc = read_solution(solution_file)
     lam = doc.get("lambda", problem.lam)
     ts = load_env(problem, cache_dir)
     dfa, wfse, _ = build_automata(problem)
@@ -90,3 +86,107 @@ def verify_command(problem_file: Path, solution_file: Path, cache_dir, quiet: bo
     if not quiet:
         print(f"valid: {len(doc['trajectory'])} steps, cost {doc['cost']['total']:.10g}", file=sys.stderr)
     return EXIT_OK
+
+
+def read_solution(solution_file: Path) -> dict:
+    """A ``tlplan solve`` JSON document from a file; :class:`SolutionError` if unreadable."""
+    import json
+
+    from tlplan.errors import SolutionError
+
+    try:
+        doc = json.loads(Path(solution_file).read_text())
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as err:
+        raise SolutionError(f"{solution_file}: cannot read the solution: {err}") from err
+    if not isinstance(doc, dict):
+        raise SolutionError(f"{solution_file}: expected a JSON object as written by `tlplan solve`")
+    return doc
+
+
+def plot_command(problem_file: Path, solution_file: Path, output: Path, cache_dir) -> int:
+    """``tlplan plot``: draw a plan on its grid or road map as a PNG."""
+    from tlplan.planner import build
+    from tlplan.report.plot import plot_solution
+
+    doc = read_solution(solution_file)
+    planning = build(load(problem_file, None, quiet=True), cache_dir)
+    plot_solution(planning, doc, output)
+    return EXIT_OK
+
+
+def report_rows(rows: list[dict], title: str, csv_file: Path | None, quiet: bool) -> None:
+    """Rows of a sweep or study out: a table on a terminal, else JSON on stdout
+    (and the table on stderr when that is a terminal); CSV to ``csv_file``."""
+    import json
+
+    from rich.console import Console
+
+    from tlplan.report.output import emit, write_atomic
+    from tlplan.report.sweep import rows_csv, rows_table
+
+    if csv_file is not None:
+        write_atomic(csv_file, rows_csv(rows))
+    if sys.stdout.isatty():
+        Console().print(rows_table(rows, title))
+        return
+    emit(json.dumps(rows, indent=1) + "\n", None)
+    if not quiet and sys.stderr.isatty():
+        Console(stderr=True).print(rows_table(rows, title))
+
+
+def progress_bar(total: int, quiet: bool):
+    """A rich progress bar on stderr when it is a terminal, else a do-nothing context;
+    either way ``with ... as step: step(msg)`` advances it."""
+    import contextlib
+
+    if quiet or not sys.stderr.isatty():
+        return contextlib.nullcontext(lambda _msg: None)
+    from rich.console import Console
+    from rich.progress import Progress
+
+    @contextlib.contextmanager
+    def bar():
+        with Progress(console=Console(stderr=True), transient=True) as progress:
+            task = progress.add_task("searching", total=total)
+            yield lambda msg: progress.update(task, advance=1, description=msg)
+
+    return bar()
+
+
+def sweep_gamma_command(problem_file: Path, gammas: str, *, engine: str, lam, cache_dir,
+                        csv_file: Path | None, plot_file: Path | None, quiet: bool) -> int:
+    """``tlplan sweep-gamma``: h0, then the paper heuristic at each gamma, on one built problem."""
+    from tlplan.planner import build
+    from tlplan.report.sweep import exit_status as sweep_status, parse_gammas, sweep_gamma
+
+    values = parse_gammas(gammas)
+    planning = build(load(problem_file, lam, quiet), cache_dir)
+    with progress_bar(len(values) + 1, quiet) as step:
+        rows = sweep_gamma(planning, values, engine, progress=step)
+    report_rows(rows, f"tlplan sweep-gamma: {planning.problem.name}", csv_file, quiet)
+    if plot_file is not None and len(rows) > 1:
+        from tlplan.report.plot import plot_sweep
+
+        plot_sweep(rows, plot_file, f"{planning.problem.name}: γ sweep ({engine})")
+    return sweep_status(rows)
+
+
+def study_command(kind: str, problem_file: Path, values: str, *, gamma: float, engine: str, lam,
+                  cache_dir, csv_file: Path | None, plot_file: Path | None, quiet: bool) -> int:
+    """``tlplan study random-labels|env-size``: h0 against the paper heuristic over
+    ``random_labels`` seeds or ``N x N`` grid sizes (the paper's Fig. 6)."""
+    from tlplan.report.sweep import exit_status as study_status, parse_values, study
+
+    key, option, xlabel = {"random-labels": ("seed", "--seeds", "random_labels seed"),
+                           "env-size": ("side", "--sizes", "environment size |X| (states)")}[kind]
+    variants = {key: parse_values(values, option, integer=True)}
+    problem = load(problem_file, lam, quiet)
+    with progress_bar(len(variants[key]), quiet) as step:
+        rows = study(problem, variants, gamma, engine, cache_dir, progress=step)
+    title = f"tlplan study {kind}: {problem.name}, γ={gamma:g}"
+    report_rows(rows, title, csv_file, quiet)
+    if plot_file is not None:
+        from tlplan.report.plot import plot_study
+
+        plot_study(rows, plot_file, title, xlabel, logx=kind == "env-size")
+    return study_status(rows)
