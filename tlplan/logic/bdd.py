@@ -118,7 +118,10 @@ class BDD:
         key = (u, v)
         r = cache.get(key)
         if r is None:
-            level, (u0, u1), (v0, v1) = self._split(u, v)
+            lu, lv = self._level[u], self._level[v]
+            level = min(lu, lv)
+            u0, u1 = (self._low[u], self._high[u]) if lu == level else (u, u)
+            v0, v1 = (self._low[v], self._high[v]) if lv == level else (v, v)
             r = self._mk(level, self._apply(u0, v0, zero, cache), self._apply(u1, v1, zero, cache))
             cache[key] = r
         return r
@@ -147,14 +150,6 @@ class BDD:
         for u in us:
             r = self.apply_or(r, u)
         return r
-
-    def _split(self, u: int, v: int) -> tuple[int, tuple[int, int], tuple[int, int]]:
-        """The top level of ``u`` and ``v`` and both cofactors of each there."""
-        lu, lv = self._level[u], self._level[v]
-        level = min(lu, lv)
-        cu = (self._low[u], self._high[u]) if lu == level else (u, u)
-        cv = (self._low[v], self._high[v]) if lv == level else (v, v)
-        return level, cu, cv
 
     # -- queries -----------------------------------------------------------
 

@@ -134,7 +134,7 @@ class DFA:
         for guard, dst in self._out[s]:
             b = block.get(dst)
             if b is not None:
-                into[b] = self.bdd.apply_or(into.get(b, FALSE), guard)
+                into[b] = self.bdd.apply_or(into[b], guard) if b in into else guard
         return block[s], frozenset(into.items())
 
     def _renumbered(self, cls: dict[int, int]) -> "DFA":
@@ -154,7 +154,7 @@ class DFA:
             for guard, dst in self._out[members[c]]:
                 if dst in cls:
                     d = cls[dst]
-                    into[d] = self.bdd.apply_or(into.get(d, FALSE), guard)
+                    into[d] = self.bdd.apply_or(into[d], guard) if d in into else guard
                     if d not in number:
                         number[d] = len(order)
                         order.append(d)

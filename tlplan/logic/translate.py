@@ -34,6 +34,8 @@ True
 
 from __future__ import annotations
 
+import gc
+from contextlib import contextmanager
 from typing import Union
 
 from tlplan.errors import TlplanError
@@ -75,10 +77,24 @@ def translate(formula: Union[str, Formula], backend: str = "native") -> DFA:
     text = formula if isinstance(formula, str) else to_text(formula)
     nnf = check_cosafe(parse(text), text)
     if backend == "native":
-        return _Progression(nnf).dfa()
+        with _cyclic_gc_paused():
+            return _Progression(nnf).dfa()
     if backend == "spot":
         return _translate_with_spot(text)
     raise TlplanError(f"unknown translation backend {backend!r} (expected 'native' or 'spot')")
+
+
+@contextmanager
+def _cyclic_gc_paused():
+    """Translation allocates millions of small acyclic objects (residuals,
+    keys, edges); the cyclic collector, finding nothing, would double the time."""
+    enabled = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if enabled:
+            gc.enable()
 
 
 def _translate_with_spot(text: str) -> DFA:
@@ -323,7 +339,7 @@ class _Progression:
                 if g != FALSE:
                     r = combine(r1, r2)
                     if r:
-                        out[r] = or_(out.get(r, FALSE), g)
+                        out[r] = or_(out[r], g) if r in out else g
         return out
 
     def successors(self, residual: Residual) -> Partition:
