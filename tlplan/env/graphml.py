@@ -4,9 +4,8 @@ from __future__ import annotations
 
 import xml.etree.ElementTree as ET
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-import networkx as nx
 import numpy as np
 
 from tlplan.env.cache import GraphCache
@@ -14,6 +13,9 @@ from tlplan.env.spec import resolve_file
 from tlplan.env.tags import TagQuery, matches
 from tlplan.env.ts import TransitionSystem, csr_from_arcs
 from tlplan.errors import EnvironmentLoadError, ProblemError
+
+if TYPE_CHECKING:  # networkx is imported where used: it costs CLI start-up otherwise
+    import networkx as nx
 
 _LATLON_CRS = {"epsg:4326", "wgs84", "wgs 84", "+proj=longlat +datum=wgs84 +no_defs"}
 
@@ -79,6 +81,8 @@ def feature_points(source: str, queries: list[TagQuery]) -> list[np.ndarray]:
 
 
 def _read(file: Path) -> nx.Graph:
+    import networkx as nx
+
     try:
         return nx.read_graphml(file)
     except (ET.ParseError, nx.NetworkXError, ValueError, KeyError, TypeError) as exc:

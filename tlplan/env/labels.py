@@ -12,7 +12,6 @@ import warnings
 from typing import Any, Callable
 
 import numpy as np
-from scipy.spatial import cKDTree
 
 from tlplan.env.cache import GraphCache
 from tlplan.env.grid import check_cell
@@ -46,7 +45,7 @@ class NodeResolver:
         self.ts = ts
         self.feature_reader = feature_reader
         self.cache = cache
-        self._tree: cKDTree | None = None
+        self._tree = None  # a scipy cKDTree, built (and scipy.spatial imported) on first use
 
     def node(self, value: Any, path: tuple) -> int:
         """The index of one node reference (a cell, an id or ``{point: ...}``)."""
@@ -77,6 +76,8 @@ class NodeResolver:
         if self.ts.kind == "grid":
             raise ProblemError("point: is for maps; on a grid give a cell [row, col]", path=path)
         if self._tree is None:
+            from scipy.spatial import cKDTree
+
             self._tree = cKDTree(self._embed(self.ts.pos))
         _, idx = self._tree.query(self._embed(points))
         return np.asarray(idx, dtype=np.int64)

@@ -16,7 +16,7 @@ from tlplan.env.ts import TransitionSystem
 from tlplan.search.task import SearchResult
 
 #: ``stats`` fields that measure time (and memory) and so differ between runs.
-TIMING_FIELDS = ("runtime_s", "precompute_s", "load_s", "automaton_s", "peak_rss_mb")
+TIMING_FIELDS = ("runtime_s", "precompute_s", "load_s", "automaton_s", "jit_s", "peak_rss_mb")
 
 
 def json_key(key: Any) -> Any:
@@ -120,6 +120,7 @@ def _stats(planning, result: SearchResult, peak_rss_mb: float | None) -> dict:
         "precompute_s": round(result.precompute_s, 6),
         "load_s": round(planning.load_s, 6),
         "automaton_s": round(planning.automaton_s, 6),
+        "jit_s": round(result.extra.get("jit_s", 0.0), 6),
         "automaton": {
             "dfa_states": planning.dfa.n_states,
             "pa_states": pa.n_states,

@@ -12,13 +12,14 @@ from __future__ import annotations
 
 import time
 from collections import deque
-from typing import Iterable
-
-import networkx as nx
+from typing import TYPE_CHECKING, Iterable
 
 from tlplan.search.heuristics.table import HeuristicTable
 from tlplan.search.limits import BUDGET, EXHAUSTED, Limits, LimitWatch, run_in_chunks
 from tlplan.search.task import ProductTask, SearchResult, Step
+
+if TYPE_CHECKING:  # networkx is imported where used: it costs CLI start-up otherwise
+    import networkx as nx
 
 SOURCE, SINK = "source", "sink"
 #: States built between two limit checks.
@@ -36,6 +37,8 @@ class _Builder:
 
     def __init__(self, task: ProductTask, roots: Iterable[tuple[int, int]] | None):
         self.task = task
+        import networkx as nx
+
         self.graph = nx.DiGraph()
         self.graph.add_node(SOURCE)
         if roots is None:
@@ -82,6 +85,8 @@ def build_product(task: ProductTask, roots: Iterable[tuple[int, int]] | None = N
 
 def search(task: ProductTask, h: HeuristicTable, watch: LimitWatch) -> SearchResult:
     """Shortest source-sink path in the explicit product (``h`` is not used)."""
+    import networkx as nx
+
     t0 = time.perf_counter()
     graph, limit = build_product(task, watch=watch)
     states = graph.number_of_nodes() - 1 - (SINK in graph)

@@ -203,10 +203,22 @@ def _path(store: tuple, n_states: int) -> list[Step]:
     return steps[::-1]
 
 
+def _compile(prob: tuple, heur: tuple, sizes: np.ndarray, lam: float, start: np.int64) -> float:
+    """Compile the kernel (or load it from the JIT cache) with a zero-budget call; its seconds.
+
+    Done before the search clock starts so that ``runtime_s`` measures the
+    search, not numba; the compile time is reported on its own as ``jit_s``.
+    """
+    t0 = time.perf_counter()
+    kernel_step(prob, heur, sizes, lam, kernel_init(prob, heur, sizes, lam, _new_store(1), start), np.int64(0))
+    return time.perf_counter() - t0
+
+
 def search(task: ProductTask, h: HeuristicTable, watch: LimitWatch) -> SearchResult:
     """A* with heuristic ``h`` on ``task``, in compiled chunks under ``watch``'s limits."""
-    t0 = time.perf_counter()
     prob, heur, sizes, lam = problem_arrays(task), _heuristic_arrays(h), _sizes(task), float(task.lam)
+    jit_s = _compile(prob, heur, sizes, lam, np.int64(task.start))
+    t0 = time.perf_counter()
     store = kernel_init(prob, heur, sizes, lam, _new_store(INITIAL_CAPACITY), np.int64(task.start))
 
     def step(budget: int) -> int:
@@ -226,5 +238,5 @@ def search(task: ProductTask, h: HeuristicTable, watch: LimitWatch) -> SearchRes
         result.path = _path(store, task.n_states)
         result.cost = float(store[2][cnt[GOAL]])
     result.extra.update(optimal=h.admissible, reopened=int(cnt[REOPENED]), states_stored=int(cnt[N_ENT]),
-                        memory_mb=progress()[1] / 1e6)
+                        memory_mb=progress()[1] / 1e6, jit_s=jit_s)
     return result
