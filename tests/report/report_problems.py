@@ -1,4 +1,7 @@
-"""Problems shared by the report tests: a small grid and a tiny OSM map (read from ../shared)."""
+"""Problems shared by the report tests: a small grid and a tiny OSM map (read from ../shared).
+
+The tests import the fixtures from here (no conftest.py: ``tests/cli`` has one, and
+``from conftest import`` there must find that one)."""
 
 from __future__ import annotations
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 import json
 
 import pytest
-from conftest import solved
+from report_problems import grid_planning, osm_planning, solved  # noqa: F401 (fixtures)
 
 from tlplan.errors import TlplanError
 from tlplan.report.geojson import feature_collection, write_geojson

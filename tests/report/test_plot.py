@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import pytest
-from conftest import solved
+from report_problems import grid_planning, osm_planning, solved  # noqa: F401 (fixtures)
 
 from tlplan.errors import TlplanError
 from tlplan.report.plot import plot_solution, plot_study, plot_sweep

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import pytest
+from report_problems import GRID_PROBLEM, grid_planning, planning_of  # noqa: F401 (fixture)
 
 from tlplan.errors import TlplanError
 from tlplan.report.sweep import (ROW_KEYS, parse_gammas, parse_values, relative_error, rows_csv,
@@ -64,16 +65,12 @@ def test_sweep_rows_start_with_h0_and_measure_the_error_against_it(grid_planning
 
 
 def test_infeasible_sweep_stops_after_h0(tmp_path):
-    from conftest import GRID_PROBLEM, planning_of
-
     planning = planning_of(tmp_path, GRID_PROBLEM.replace('"F a & F (b & F c)"', '"F a & F z"'))
     rows = sweep_gamma(planning, [1, 2])
     assert len(rows) == 1 and rows[0]["status"] == "infeasible" and rows[0]["cost"] is None
 
 
 def test_study_varies_seeds_and_sizes(tmp_path):
-    from conftest import planning_of
-
     problem = planning_of(tmp_path, RANDOM_PROBLEM).problem
     rows = study(problem, {"side": [4, 6]}, gamma=10, cache_dir=tmp_path)
     assert [(r["variant"], r["states"], r["heuristic"]) for r in rows] == [

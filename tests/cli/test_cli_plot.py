@@ -1,0 +1,45 @@
+"""``tlplan plot`` and ``tlplan solve --geojson`` end to end."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+from conftest import PROBLEMS, ROOT, write
+
+OSM_FILE = ROOT.parent / "shared" / "data" / "osm" / "west-oakland.osm.bz2"
+OSM_PROBLEM = f"""\
+environment:
+  osm: {{file: {OSM_FILE}}}
+  labels: {{a: {{point: [37.81, -122.30]}}, b: {{point: [37.815, -122.292]}}}}
+  start: {{point: [37.806, -122.291]}}
+formula: "F a & F b"
+"""
+
+
+def test_plot_draws_a_grid_plan(tlplan, tmp_path):
+    plan, png = tmp_path / "plan.json", tmp_path / "plan.png"
+    assert tlplan("solve", PROBLEMS / "supermarket.yaml", "-o", plan, "-q").code == 0
+    run = tlplan("plot", PROBLEMS / "supermarket.yaml", plan, "-o", png)
+    assert run.code == 0, run.stderr
+    assert png.read_bytes()[:4] == b"\x89PNG"
+    bad = tlplan("plot", PROBLEMS / "supermarket.yaml", write(tmp_path / "bad.json", "[1]"), "-o", png)
+    assert bad.code == 2 and "expected a JSON object" in bad.stderr
+
+
+@pytest.mark.skipif(not OSM_FILE.exists(), reason="no OSM extract in ../shared")
+def test_solve_geojson_on_a_road_map(tlplan, tmp_path):
+    problem, out = write(tmp_path / "osm.yaml", OSM_PROBLEM), tmp_path / "plan.geojson"
+    run = tlplan("solve", problem, "--geojson", out, "-q")
+    assert run.code == 0, run.stderr
+    collection = json.loads(out.read_text())
+    line = next(f for f in collection["features"] if f["properties"]["kind"] == "trajectory")
+    assert [[lat, lon] for lon, lat in line["geometry"]["coordinates"]] == [
+        e["pos"] for e in run.json()["trajectory"]]
+
+
+def test_solve_geojson_refuses_a_grid_before_searching(tlplan, tmp_path: Path):
+    run = tlplan("solve", PROBLEMS / "grid20.yaml", "--geojson", tmp_path / "x.geojson")
+    assert run.code == 2 and run.stdout == ""
+    assert "no geographic coordinates" in run.stderr
