@@ -31,6 +31,7 @@ import re
 from dataclasses import dataclass, field, replace
 
 from tlplan.errors import FormulaSyntaxError, NotCoSafeError
+from tlplan.logic.tokens import TokenCursor
 
 UNARY_OPS = ("!", "X", "F", "G")
 # "WX" (weak next) only appears in negation normal form, as the dual of X.
@@ -141,22 +142,12 @@ def parse(text: str) -> Formula:
     return _Parser(text).parse()
 
 
-class _Parser:
+class _Parser(TokenCursor[_Token]):
     """Recursive descent, one method per precedence level."""
 
     def __init__(self, text: str):
+        super().__init__(_tokens(text))
         self.text = text
-        self.tokens = _tokens(text)
-        self.pos = 0
-
-    @property
-    def peek(self) -> _Token:
-        return self.tokens[self.pos]
-
-    def advance(self) -> _Token:
-        token = self.tokens[self.pos]
-        self.pos += 1
-        return token
 
     def error(self, message: str, column: int) -> FormulaSyntaxError:
         return FormulaSyntaxError(message, self.text, column)

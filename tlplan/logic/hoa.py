@@ -45,6 +45,7 @@ from dataclasses import dataclass
 from tlplan.errors import AutomatonError
 from tlplan.logic.bdd import BDD, FALSE, TRUE
 from tlplan.logic.dfa import DFA
+from tlplan.logic.tokens import TokenCursor
 
 
 def dfa_to_hoa(dfa: DFA, name: str | None = None) -> str:
@@ -136,25 +137,15 @@ def dfa_from_hoa(text: str) -> DFA:
     return _HoaReader(_tokenize(text)).read()
 
 
-class _HoaReader:
+class _HoaReader(TokenCursor[_Tok]):
     def __init__(self, tokens: list[_Tok]):
-        self.tokens = tokens
-        self.pos = 0
+        super().__init__(tokens)
         self.bdd = BDD()
         self.ap: list[str] = []
         self.aliases: dict[str, int] = {}
         self.n_states: int | None = None
 
     # -- token helpers -----------------------------------------------------
-
-    @property
-    def peek(self) -> _Tok:
-        return self.tokens[self.pos]
-
-    def advance(self) -> _Tok:
-        tok = self.tokens[self.pos]
-        self.pos += 1
-        return tok
 
     def error(self, message: str, tok: _Tok | None = None) -> AutomatonError:
         return AutomatonError(f"HOA line {(tok or self.peek).line}: {message}")
