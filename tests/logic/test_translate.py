@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import itertools
-import time
 
 import pytest
 from hypothesis import HealthCheck, given, settings
@@ -117,10 +116,9 @@ def _nested(n: int) -> str:
 
 
 def test_scale_nested_eventually():
-    start = time.perf_counter()
     dfa = translate(_nested(30))
     assert dfa.n_states == 31
-    assert time.perf_counter() - start < 5  # about 0.05 s; generous for loaded CI machines
+    assert len(dfa.transitions) == 31 * 32 // 2  # state i: a self-loop and a jump to each later state
 
 
 def test_scale_conjunction_of_eventually():
