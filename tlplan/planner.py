@@ -89,8 +89,10 @@ def run_search(
     """Search the product of a built problem with one engine and heuristic."""
     if heuristic == "paper" and gamma is None:
         gamma = planning.problem.gamma
-    result = solve(planning.task, heuristic=heuristic, engine=engine, gamma=gamma,
-                   d_min=planning.pa.d_min(), limits=limits)
+    # d_min is counted over the PA moves the environment's letters enable (the search's
+    # default): over all of 2^AP, one letter holding every proposition jumps straight to
+    # acceptance in conjunctive tasks and gamma * d_min degenerates to a constant.
+    result = solve(planning.task, heuristic=heuristic, engine=engine, gamma=gamma, limits=limits)
     if result.limit == "interrupt":
         # The kernel finishes its chunk on Ctrl-C; the run still ends as an interrupt (exit 130).
         raise KeyboardInterrupt

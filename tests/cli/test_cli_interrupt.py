@@ -8,7 +8,7 @@ import subprocess
 import sys
 import time
 
-from conftest import ROOT, write
+from cli_support import ROOT, write
 
 BIG = """\
 environment:

@@ -6,7 +6,7 @@ import json
 from pathlib import Path
 
 import pytest
-from conftest import PROBLEMS, ROOT, write
+from cli_support import PROBLEMS, ROOT, write
 
 OSM_FILE = ROOT.parent / "shared" / "data" / "osm" / "west-oakland.osm.bz2"
 OSM_PROBLEM = f"""\

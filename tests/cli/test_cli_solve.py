@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import json
 
-from conftest import PROBLEMS, write
+from cli_support import PROBLEMS, write
 
 from tlplan.report.solution import TIMING_FIELDS
 

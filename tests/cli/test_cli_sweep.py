@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from conftest import PROBLEMS, write
+from cli_support import PROBLEMS, write
 
 from tlplan.report.sweep import ROW_KEYS
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import json
 
-from conftest import PROBLEMS
+from cli_support import PROBLEMS
 
 
 def solved(tlplan, tmp_path, problem="supermarket.yaml"):

@@ -1,6 +1,6 @@
 import numpy as np
 import pytest
-from conftest import count_calls
+from env_support import count_calls
 
 from tlplan.env import dimacs, load_environment
 from tlplan.env.dimacs import read_dimacs, write_dimacs

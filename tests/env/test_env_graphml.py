@@ -1,7 +1,7 @@
 import networkx as nx
 import osmnx
 import pytest
-from conftest import arc_set, osm_file
+from env_support import arc_set, osm_file
 
 from tlplan.env import load_environment
 from tlplan.env.graphml import read_graphml

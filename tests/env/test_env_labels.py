@@ -1,6 +1,6 @@
 import numpy as np
 import pytest
-from conftest import osm_file
+from env_support import osm_file
 
 from tlplan.env import LabelWarning, load_environment
 from tlplan.env.labels import NodeResolver

@@ -6,7 +6,7 @@ import osmium
 import osmnx
 import pytest
 import requests
-from conftest import arc_set, count_calls, osm_file
+from env_support import arc_set, count_calls, osm_file
 from scipy.sparse import csr_matrix
 from scipy.sparse.csgraph import connected_components
 

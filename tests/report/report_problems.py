@@ -1,7 +1,7 @@
 """Problems shared by the report tests: a small grid and a tiny OSM map (read from ../shared).
 
-The tests import the fixtures from here (no conftest.py: ``tests/cli`` has one, and
-``from conftest import`` there must find that one)."""
+The tests import the fixtures from here; each test folder's helper module has a name of
+its own, since test modules import helpers by module name."""
 
 from __future__ import annotations
 

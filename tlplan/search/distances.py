@@ -32,8 +32,9 @@ def distances_to_letters(ts: TransitionSystem, node_letter: np.ndarray, letters:
     One multi-source Dijkstra per letter on the reversed TS (distance *to* a
     set = distance *from* it with every arc turned round).
     """
-    tails = np.repeat(np.arange(ts.n_nodes, dtype=np.int64), np.diff(ts.indptr))
-    reverse = arcs_graph(ts.n_nodes, ts.indices, tails, ts.weights)
+    # The TS's CSR has no parallel arcs or self-loops, so its transpose is the reversed graph.
+    forward = csr_matrix((ts.weights, ts.indices, ts.indptr), shape=(ts.n_nodes, ts.n_nodes))
+    reverse = forward.T.tocsr()
     D = np.empty((len(letters), ts.n_nodes))
     for i, c in enumerate(letters):
         D[i] = nearest(reverse, np.flatnonzero(node_letter == c))
