@@ -159,7 +159,6 @@ def bench(output, workdir, seed, names, city, sweep, time_limit, nodes):
         click.echo(text, nl=False)
 
 
-
 def report_options(command):
     """Options of the commands that print rows of searches (sweep-gamma, study)."""
     options = [
@@ -244,6 +243,7 @@ def study_env_size(problem_file, sizes, gamma, engine, lam, csv_file, plot_file,
 
     sys.exit(study_command("env-size", problem_file, sizes, gamma=gamma, engine=engine, lam=lam,
                            cache_dir=cache_dir, csv_file=csv_file, plot_file=plot_file, quiet=quiet))
+
 
 if __name__ == "__main__":
     main()

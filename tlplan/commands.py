@@ -25,11 +25,9 @@ def exit_status(doc: dict) -> int:
 
 def load(problem_file: Path, lam: float | None, quiet: bool):
     """Load and validate a problem, printing its warnings to stderr."""
-    from tlplan.problem import load_problem
+    from tlplan.problem import load_problem, with_overrides
 
-    problem = load_problem(problem_file)
-    if lam is not None:
-        problem.lam = lam
+    problem = with_overrides(load_problem(problem_file), lam=lam)
     if not quiet:
         for warning in problem.warnings:
             print(f"warning: {warning}", file=sys.stderr)

@@ -18,7 +18,6 @@ import re
 from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
 
 from tlplan.errors import FormulaError, ProblemError, TlplanError
 from tlplan.schema import (
@@ -360,7 +359,7 @@ def _check_grid(env: dict) -> None:
         inside(cell, ("environment", "grid", "obstacles", i))
         obstacles.add(tuple(cell))
     rects = grid.get("obstacle_rects", [])
-    for i, (r0, c0, r1, c1) in enumerate(rects):
+    for i, (_, _, r1, c1) in enumerate(rects):
         inside((r1, c1), ("environment", "grid", "obstacle_rects", i))
 
     def free(cell, where):

@@ -56,7 +56,7 @@ def test_every_engine_and_heuristic_agree_on_a_small_problem(tlplan, tmp_path):
     optimal = costs["kernel", "zero"]
     # b (5,0), then k (3,3) standing in for c, then a (0,5): 5 + 5 + 5 travel, + 2 penalty
     assert optimal == 17
-    for (engine, heuristic), cost in costs.items():
+    for (_, heuristic), cost in costs.items():
         if heuristic == "paper":
             assert cost >= optimal - 1e-9
         else:

@@ -1,6 +1,5 @@
 """Warnings: propositions that occur in one place only."""
 
-import pytest
 
 
 def test_no_warnings_for_the_example(files, base):
