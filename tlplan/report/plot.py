@@ -84,6 +84,8 @@ def plot_study(rows: list[dict], path: str | Path, title: str, xlabel: str, logx
             ax.set_xscale("log")
         axes[1].set_yscale("log")
         axes[2].set_yscale("log")
+    else:  # variants are seeds: whole numbers
+        axes[-1].xaxis.set_major_locator(MaxNLocator(integer=True))
     axes[0].legend(loc="best")
     save_png(fig, path)
 
