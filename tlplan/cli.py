@@ -60,7 +60,7 @@ def search_options(command):
                      help="Weight of the relaxation penalty in J = travel + lambda*penalty (default: the problem's lambda:, else 1)."),
         click.option("--time-limit", type=click.FloatRange(min=0), default=None, help="Stop after S seconds of search."),
         click.option("--max-expanded", type=click.IntRange(min=0), default=None, help="Stop after N expansions."),
-        click.option("--memory-limit", type=click.FloatRange(min=1), default=None, help="Stop before the process exceeds MB of memory."),
+        click.option("--memory-limit", type=click.FloatRange(min=1), default=None, help="Stop when the search has taken MB of memory (its arrays, or the growth of the process)."),
         cache_option,
     ]
     for option in reversed(options):
