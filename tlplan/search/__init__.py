@@ -81,6 +81,8 @@ def solve(
     result.precompute_s = table.precompute_s
     result.runtime_s += table.precompute_s
     result.extra.update(heuristic=table.name, engine=engine)
+    # Compiling (or loading) numba code is reported apart from the search as jit_s.
+    result.extra["jit_s"] = result.extra.get("jit_s", 0.0) + table.extra.get("jit_s", 0.0)
     if "gamma" in table.extra:
         result.extra["gamma"] = table.extra["gamma"]
     return result

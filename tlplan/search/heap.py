@@ -58,3 +58,37 @@ def heap_pop(ka, kb, kc, val, size):
         _swap(ka, kb, kc, val, i, child)
         i = child
     return size
+
+
+@njit(cache=True, inline="always")
+def push_min(key, val, size, k, v):
+    """Insert ``v`` with the single key ``k`` (a plain min-heap, for Dijkstra); returns the new size."""
+    i = size
+    while i > 0:
+        parent = (i - 1) >> 1
+        if key[parent] <= k:
+            break
+        key[i], val[i] = key[parent], val[parent]
+        i = parent
+    key[i], val[i] = k, v
+    return size + 1
+
+
+@njit(cache=True, inline="always")
+def pop_min(key, val, size):
+    """Remove the smallest item of a plain min-heap (read it at index 0 first); returns the new size."""
+    size -= 1
+    k, v = key[size], val[size]
+    i = 0
+    while True:
+        child = 2 * i + 1
+        if child >= size:
+            break
+        if child + 1 < size and key[child + 1] < key[child]:
+            child += 1
+        if k <= key[child]:
+            break
+        key[i], val[i] = key[child], val[child]
+        i = child
+    key[i], val[i] = k, v
+    return size

@@ -19,7 +19,7 @@ import numpy as np
 from scipy.sparse.csgraph import dijkstra
 
 from tlplan.relax.tables import LetterTables
-from tlplan.search.distances import arcs_graph, distances_to_letters, nearest
+from tlplan.search.distances import arcs_graph, compile_dijkstra, distances_to_letters, nearest
 from tlplan.search.heuristics.table import HeuristicTable
 from tlplan.search.task import ProductTask
 
@@ -43,6 +43,7 @@ class _Moves:
 
 def build(task: ProductTask) -> HeuristicTable:
     """The admissible heuristic of ``task`` (see the module docstring)."""
+    jit_s = compile_dijkstra()
     t0 = time.perf_counter()
     tables, lam = task.tables, task.lam
     L, n = tables.n_letters, task.ts.n_nodes
@@ -61,7 +62,8 @@ def build(task: ProductTask) -> HeuristicTable:
     return HeuristicTable(
         name="admissible", c0=c0, row_indptr=row_indptr, row_target=row_target, row_const=row_const, D=D,
         admissible=True, consistent=True, precompute_s=time.perf_counter() - t0,
-        extra={"distance_letters": len(sparse), "dense_letters": len(dense), "rows": len(row_target)},
+        extra={"distance_letters": len(sparse), "dense_letters": len(dense), "rows": len(row_target),
+               "jit_s": jit_s},
     )
 
 
