@@ -81,7 +81,7 @@ def test_dense_letter_gets_no_distance_row():
                                                 (2, lambda L: True, 2, 0)])
     task = line_task({"a": [5]}, tables=tables)
     h = admissible.build(task)
-    assert h.extra["dense_letters"] == 1 and h.extra["distance_letters"] == 1
+    assert h.extra["targets"] == 2 and h.extra["distance_arrays"] == 1  # the dense letter has no array
     # from q0 the empty letter leads to q1, and the empty node nearest to a is 1 away from it
     assert h(0, 0) == 1.0 and h(0, 1) == 5.0
 

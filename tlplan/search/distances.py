@@ -75,23 +75,21 @@ def compile_dijkstra() -> float:
     return time.perf_counter() - t0
 
 
-def distances_to_letters(ts: TransitionSystem, node_letter: np.ndarray, letters: np.ndarray) -> np.ndarray:
-    """``D[i, x]``: travel distance from ``x`` to the nearest node of letter ``letters[i]``.
+def distances_to_sets(ts: TransitionSystem, node_sets: list[np.ndarray]) -> np.ndarray:
+    """``D[i, x]``: travel distance from ``x`` to the nearest node of ``node_sets[i]``.
 
-    One multi-source Dijkstra per letter on the reversed TS (distance *to* a
-    set = distance *from* it with every arc turned round), the letters spread
-    over the machine's cores.
+    One multi-source Dijkstra per set on the reversed TS (distance *to* a set =
+    distance *from* it with every arc turned round), spread over the cores.
     """
     # The TS's CSR has no parallel arcs or self-loops, so its transpose is the reversed graph.
     reverse = csr_matrix((ts.weights, ts.indices, ts.indptr), shape=(ts.n_nodes, ts.n_nodes)).T.tocsr()
     indptr, indices = reverse.indptr.astype(np.int64), reverse.indices.astype(np.int64)
     weights = reverse.data.astype(np.float64)
-    D = np.empty((len(letters), ts.n_nodes))
+    D = np.empty((len(node_sets), ts.n_nodes))
 
     def fill(i: int) -> None:
-        sources = np.flatnonzero(node_letter == letters[i]).astype(np.int64)
-        multi_source_dijkstra(indptr, indices, weights, sources, D[i])
+        multi_source_dijkstra(indptr, indices, weights, np.asarray(node_sets[i], dtype=np.int64), D[i])
 
-    with ThreadPoolExecutor(max_workers=min(len(letters), os.cpu_count() or 1) or 1) as pool:
-        list(pool.map(fill, range(len(letters))))
+    with ThreadPoolExecutor(max_workers=max(1, min(len(node_sets), os.cpu_count() or 1))) as pool:
+        list(pool.map(fill, range(len(node_sets))))
     return D

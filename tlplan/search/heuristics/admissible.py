@@ -3,10 +3,11 @@
 See ``docs/heuristics.md`` for the construction and its proof.  In short: a
 path from ``(x, q)`` to acceptance either reaches an accepting state through
 deletion moves only, or first changes the PA state on a letter ``c`` after an
-ε-chain, which needs the robot at a node of letter ``c`` (travel at least
-``D_c(x)``), after which the cost of the rest is bounded below by ``H(q', c)``,
-the cost-to-go in a small abstract graph over ``(PA state, letter of the
-current node)``.
+ε-chain, which needs the robot at a node of letter ``c`` -- at one of the
+*targets* of ``c`` (each node of a rare letter is a target of its own, a
+common letter's nodes form one) -- travel at least ``D_t(x)``, after which the
+cost of the rest is bounded below by ``H(q', t)``, the cost-to-go in a small
+abstract graph over ``(PA state, target the robot is at)``.
 """
 
 from __future__ import annotations
@@ -19,18 +20,22 @@ import numpy as np
 from scipy.sparse.csgraph import dijkstra
 
 from tlplan.relax.tables import LetterTables
-from tlplan.search.distances import arcs_graph, compile_dijkstra, distances_to_letters, nearest
+from tlplan.search.distances import arcs_graph, compile_dijkstra, distances_to_sets, nearest
 from tlplan.search.heuristics.table import HeuristicTable
 from tlplan.search.task import ProductTask
 
 #: A letter held by at least this fraction of the nodes gets ``D = 0``
 #: (still a lower bound; saves a Dijkstra for, typically, the empty letter).
 DENSE_FRACTION = 0.5
+#: Letters held by at most this many nodes are split into one target per node...
+SPLIT_MAX = 4
+#: ...as long as the distance arrays stay within this many per letter (or 16 in all).
+SPLIT_BUDGET = 2
 
 
 @dataclass
 class _Moves:
-    """Parallel arrays of PA moves: source, letter (-1 for deletion), destination, penalty."""
+    """Parallel arrays of PA moves: source, letter or target (-1 for deletion), destination, penalty."""
 
     src: np.ndarray
     letter: np.ndarray
@@ -41,29 +46,38 @@ class _Moves:
         return _Moves(self.src[keep], self.letter[keep], self.dst[keep], self.weight[keep])
 
 
+@dataclass
+class _Targets:
+    """Where the robot is when a PA move happens: node sets, grouped by letter.
+
+    Target ``t`` is the node set ``nodes[t]`` of letter ``letter[t]``; its
+    distances are row ``row[t]`` of ``D``, or ``-1`` for a dense letter (``D = 0``).
+    The targets of letter ``c`` are ``first[c] : first[c] + count[c]``.
+    """
+
+    letter: np.ndarray
+    nodes: list
+    row: np.ndarray
+    first: np.ndarray
+    count: np.ndarray
+
+
 def build(task: ProductTask) -> HeuristicTable:
     """The admissible heuristic of ``task`` (see the module docstring)."""
     jit_s = compile_dijkstra()
     t0 = time.perf_counter()
     tables, lam = task.tables, task.lam
-    L, n = tables.n_letters, task.ts.n_nodes
-    counts = np.bincount(task.node_letter, minlength=L)
-    letter_moves, eps_moves = _useful_moves(tables, counts)
-    needed = np.unique(letter_moves.letter)
-    dense = needed[counts[needed] >= DENSE_FRACTION * n]
-    sparse = needed[counts[needed] < DENSE_FRACTION * n]
-    D = distances_to_letters(task.ts, task.node_letter, sparse)
-    target = np.full(L, -1, dtype=np.int64)
-    target[sparse] = np.arange(len(sparse))
-    M = _letter_minima(D, task.node_letter, sparse, dense, L)
-    H = _abstract_cost_to_go(tables, letter_moves, eps_moves, M, lam)
+    letter_moves, eps_moves = _useful_moves(tables, np.bincount(task.node_letter, minlength=tables.n_letters))
+    targets = _targets(task.node_letter, np.unique(letter_moves.letter), tables.n_letters)
+    D = distances_to_sets(task.ts, [nodes for nodes, row in zip(targets.nodes, targets.row) if row >= 0])
+    moves = _per_target(letter_moves, targets)
+    H = _abstract_cost_to_go(tables, moves, eps_moves, _target_minima(D, targets), lam)
     E = _epsilon_closure(tables, eps_moves, lam)
-    c0, row_indptr, row_target, row_const = _rows(tables, letter_moves, H, E, target, lam)
+    c0, row_indptr, row_target, row_const = _rows(tables, moves, H, E, targets.row, lam)
     return HeuristicTable(
         name="admissible", c0=c0, row_indptr=row_indptr, row_target=row_target, row_const=row_const, D=D,
         admissible=True, consistent=True, precompute_s=time.perf_counter() - t0,
-        extra={"distance_letters": len(sparse), "dense_letters": len(dense), "rows": len(row_target),
-               "jit_s": jit_s},
+        extra={"targets": len(targets.row), "distance_arrays": len(D), "rows": len(row_target), "jit_s": jit_s},
     )
 
 
@@ -78,25 +92,56 @@ def _useful_moves(tables: LetterTables, counts: np.ndarray) -> tuple[_Moves, _Mo
     return letter, eps.select(~tables.accepting[eps.src] & (eps.dst != eps.src))
 
 
-def _letter_minima(D: np.ndarray, node_letter: np.ndarray, sparse: np.ndarray, dense: np.ndarray, L: int) -> np.ndarray:
-    """``M[p, c]``: least ``D_c(y)`` over the nodes ``y`` of letter ``p`` (0 for dense ``c``)."""
-    M = np.full((L, L), np.inf)
-    M[:, dense] = 0.0
-    order = np.argsort(node_letter, kind="stable")
-    present, starts = np.unique(node_letter[order], return_index=True)
-    for i, c in enumerate(sparse):
-        M[present, c] = np.minimum.reduceat(D[i][order], starts)
+def _targets(node_letter: np.ndarray, needed: np.ndarray, n_letters: int) -> _Targets:
+    """Targets of the letters that move the PA: a dense letter is one target without a
+    distance array; rare letters (fewest nodes first, within the budget) one target per
+    node; any other letter one target for all its nodes."""
+    members = {int(c): np.flatnonzero(node_letter == c) for c in needed}
+    dense = {c for c, nodes in members.items() if len(nodes) >= DENSE_FRACTION * len(node_letter)}
+    budget = max(16, SPLIT_BUDGET * (len(members) - len(dense)))
+    arrays = len(members) - len(dense)
+    split = set()
+    for c in sorted(set(members) - dense, key=lambda c: (len(members[c]), c)):
+        if len(members[c]) <= SPLIT_MAX and arrays + len(members[c]) - 1 <= budget:
+            split.add(c)
+            arrays += len(members[c]) - 1
+    letter, nodes, first, count = [], [], np.zeros(n_letters, dtype=np.int64), np.zeros(n_letters, dtype=np.int64)
+    for c in sorted(members):
+        groups = [members[c][i:i + 1] for i in range(len(members[c]))] if c in split else [members[c]]
+        first[c], count[c] = len(letter), len(groups)
+        letter += [c] * len(groups)
+        nodes += groups
+    is_dense = np.array([c in dense for c in letter], dtype=bool)
+    row = np.where(is_dense, -1, np.cumsum(~is_dense) - 1)
+    return _Targets(np.array(letter, dtype=np.int64), nodes, row.astype(np.int64), first, count)
+
+
+def _per_target(moves: _Moves, targets: _Targets) -> _Moves:
+    """Each letter move once per target of its letter; ``letter`` then holds the target."""
+    reps = targets.count[moves.letter]
+    which = np.repeat(np.arange(len(reps)), reps)
+    offset = np.arange(len(which)) - np.repeat(np.cumsum(reps) - reps, reps)
+    chosen = moves.select(which)
+    chosen.letter = targets.first[chosen.letter] + offset
+    return chosen
+
+
+def _target_minima(D: np.ndarray, targets: _Targets) -> np.ndarray:
+    """``M[t, u]``: least ``D_u(y)`` over the nodes ``y`` of target ``t`` (0 for dense ``u``)."""
+    M = np.zeros((len(targets.row), len(targets.row)))
+    for u in np.flatnonzero(targets.row >= 0):
+        M[:, u] = [D[targets.row[u]][nodes].min() for nodes in targets.nodes]
     return M
 
 
 def _abstract_cost_to_go(tables: LetterTables, letter: _Moves, eps: _Moves, M: np.ndarray, lam: float) -> np.ndarray:
-    """``H[q, p]``: cheapest cost to acceptance in the graph over (PA state, letter of the robot's node).
+    """``H[q, p]``: cheapest cost to acceptance in the graph over (PA state, target the robot is at).
 
-    A letter move ``q -c-> q'`` links ``(q, p)`` to ``(q', c)`` at cost
-    ``M[p, c] + lam * w``; a deletion links ``(q, p)`` to ``(q', p)`` at
+    A move ``q -> q'`` at target ``t`` links ``(q, p)`` to ``(q', t)`` at cost
+    ``M[p, t] + lam * w``; a deletion links ``(q, p)`` to ``(q', p)`` at
     ``lam * w``.  Solved by one Dijkstra on the reversed graph.
     """
-    L = tables.n_letters
+    L = len(M)
     p = np.arange(L, dtype=np.int64)
     tails = np.concatenate([(letter.src[:, None] * L + p).ravel(), (eps.src[:, None] * L + p).ravel()])
     heads = np.concatenate([np.repeat(letter.dst * L + letter.letter, L), (eps.dst[:, None] * L + p).ravel()])
