@@ -67,15 +67,17 @@ def targets(runs, warm_s: float) -> list[str]:
     geo = math.exp(sum(map(math.log, ratios)) / len(ratios)) if ratios else math.nan
     row("expanded(admissible) / expanded(h0), geometric mean ≤ 1 %", f"{100 * geo:.3f} %", geo <= 0.01)
     worst = max((adm[w].stat("runtime_s") or math.inf for w in adm), default=math.nan)
-    row("runtime_s (precompute + search) ≤ 1 s, every workload", f"max {worst:.3f} s", worst <= 1.0)
+    row("runtime_s (precompute + search) ≤ 1 s, every workload (default)", f"max {worst:.3f} s", worst <= 1.0)
     speedups = [ref[w].stat("runtime_s") / adm[w].stat("runtime_s") for w in adm
                 if w in ref and ref[w].stat("runtime_s") and adm[w].stat("runtime_s")]
     limited = [w for w in ref if ref[w].doc.get("status") == "limit"]
     note = f" ({len(limited)} reference runs hit the time limit: lower bounds)" if limited else ""
     row("default ≥ 30× faster than reference engine + paper heuristic", f"min {min(speedups, default=math.nan):.0f}×{note}",
         bool(speedups) and min(speedups) >= 30)
-    rss = max((r.stat("peak_rss_mb") or 0 for r in runs if r.graph == "synthetic" and r.engine == "kernel"), default=0)
-    row("peak RSS of a whole `tlplan solve` process ≤ 1 GB", f"max {rss:.0f} MB", rss <= 1024)
+    rss = max((r.stat("peak_rss_mb") or 0 for r in adm.values()), default=0)
+    h0_rss = max((r.stat("peak_rss_mb") or 0 for r in h0.values()), default=0)
+    row("peak RSS of a whole `tlplan solve` process ≤ 1 GB (default)", f"max {rss:.0f} MB (h0: {h0_rss:.0f} MB)",
+        bool(adm) and rss <= 1024)
     loads = [r.stat("load_s") for r in runs if r.graph == "synthetic" and r.stat("load_s") is not None][1:]
     row("load time of the 378k DIMACS graph, cached ≤ 3 s", f"max {max(loads, default=math.nan):.2f} s",
         bool(loads) and max(loads) <= 3)
