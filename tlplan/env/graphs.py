@@ -3,8 +3,6 @@
 from __future__ import annotations
 
 import numpy as np
-from scipy.sparse import coo_matrix
-from scipy.sparse.csgraph import connected_components
 
 from tlplan.env.ts import TransitionSystem, csr_from_arcs
 
@@ -19,6 +17,9 @@ def largest_strong_component(n: int, tails: np.ndarray, heads: np.ndarray) -> np
     map would make most tasks infeasible.  Ties go to the component with the
     smallest label, which scipy numbers deterministically.
     """
+    from scipy.sparse import coo_matrix  # imported here: scipy costs the start-up of grid problems
+    from scipy.sparse.csgraph import connected_components
+
     if n == 0:
         return np.zeros(0, dtype=bool)
     adjacency = coo_matrix((np.ones(len(tails)), (tails, heads)), shape=(n, n)).tocsr()

@@ -1,11 +1,11 @@
-"""Shortest distances for heuristic precomputation.
+"""Shortest distances for heuristic precomputation, compiled.
 
-Small graphs (the heuristic's abstract graph) go to scipy's Dijkstra as CSR
-matrices built straight from the arrays, so zero-length arcs stay explicit
-entries, which scipy's csgraph treats as arcs.  The distances over the
-transition system -- one multi-source Dijkstra per letter, the bulk of the
-precomputation on a city graph -- run compiled and without the GIL, one letter
-per core: scipy's Dijkstra holds the GIL, so it cannot use the second core.
+One multi-source Dijkstra serves both the distances over the transition system
+(one per target, the bulk of the precomputation on a city graph) and the small
+graphs of the heuristic's construction.  It runs without the GIL, so the
+targets are spread over the machine's cores -- scipy's Dijkstra holds the GIL
+and cannot use the second one -- and it keeps scipy out of the start-up of a
+small problem.  Zero-length arcs are arcs like any other.
 """
 
 from __future__ import annotations
@@ -13,27 +13,26 @@ from __future__ import annotations
 import os
 import time
 from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass
 
 import numpy as np
 from numba import njit
-from scipy.sparse import csr_matrix
-from scipy.sparse.csgraph import dijkstra
 
 from tlplan.env.ts import TransitionSystem, csr_from_arcs
 from tlplan.search.heap import pop_min, push_min
 
 
-def arcs_graph(n: int, tails: np.ndarray, heads: np.ndarray, lengths: np.ndarray) -> csr_matrix:
-    """The ``n``-node graph of the given arcs (shortest of parallel arcs, no self-loops)."""
-    indptr, indices, weights = csr_from_arcs(n, tails, heads, lengths)
-    return csr_matrix((weights, indices, indptr), shape=(n, n))
+@dataclass
+class Graph:
+    """CSR arrays with the dtypes :func:`multi_source_dijkstra` is compiled for."""
 
+    indptr: np.ndarray  # int64
+    indices: np.ndarray  # int64
+    weights: np.ndarray  # float64
 
-def nearest(graph: csr_matrix, sources: np.ndarray) -> np.ndarray:
-    """Distance from the nearest of ``sources`` to every node (``inf`` if unreached or no source)."""
-    if len(sources) == 0:
-        return np.full(graph.shape[0], np.inf)
-    return dijkstra(graph, directed=True, indices=sources, min_only=True)
+    @property
+    def n_nodes(self) -> int:
+        return len(self.indptr) - 1
 
 
 @njit(cache=True, nogil=True)
@@ -63,16 +62,54 @@ def multi_source_dijkstra(indptr, indices, weights, sources, dist):
                 size = push_min(key, node, size, nd, v)
 
 
+@njit(cache=True)
+def _transpose(indptr, indices, weights):
+    """The CSR of the reversed graph, by counting sort (arcs of a node stay in tail order)."""
+    n = len(indptr) - 1
+    rev_indptr = np.zeros(n + 1, dtype=np.int64)
+    for j in range(len(indices)):
+        rev_indptr[indices[j] + 1] += 1
+    for i in range(n):
+        rev_indptr[i + 1] += rev_indptr[i]
+    fill = rev_indptr[:-1].copy()
+    rev_indices, rev_weights = np.empty(len(indices), dtype=np.int64), np.empty(len(indices))
+    for u in range(n):
+        for j in range(indptr[u], indptr[u + 1]):
+            k = fill[indices[j]]
+            rev_indices[k], rev_weights[k] = u, weights[j]
+            fill[indices[j]] = k + 1
+    return rev_indptr, rev_indices, rev_weights
+
+
 def compile_dijkstra() -> float:
-    """Compile :func:`multi_source_dijkstra` (or load it from the JIT cache); its seconds.
+    """Compile the Dijkstra (or load it from the JIT cache); its seconds.
 
     Called before the precomputation clock starts, as the kernel does, so that
     ``precompute_s`` measures the Dijkstras, not numba.
     """
     t0 = time.perf_counter()
-    one = np.zeros(2, dtype=np.int64)
-    multi_source_dijkstra(one, one[:0], np.zeros(0), one[:1], np.empty(1))
+    one = Graph(np.zeros(2, dtype=np.int64), np.zeros(0, dtype=np.int64), np.zeros(0))
+    nearest(one, np.zeros(1, dtype=np.int64))
+    _transpose(one.indptr, one.indices, one.weights)
     return time.perf_counter() - t0
+
+
+def arcs_graph(n: int, tails: np.ndarray, heads: np.ndarray, lengths: np.ndarray) -> Graph:
+    """The ``n``-node graph of the given arcs (shortest of parallel arcs, no self-loops)."""
+    indptr, indices, weights = csr_from_arcs(n, tails, heads, lengths)
+    return Graph(indptr, indices.astype(np.int64), weights)
+
+
+def nearest(graph: Graph, sources: np.ndarray) -> np.ndarray:
+    """Distance from the nearest of ``sources`` to every node (``inf`` if unreached or no source)."""
+    dist = np.empty(graph.n_nodes)
+    multi_source_dijkstra(graph.indptr, graph.indices, graph.weights, np.asarray(sources, dtype=np.int64), dist)
+    return dist
+
+
+def all_pairs(graph: Graph) -> np.ndarray:
+    """``d[u, v]``, the distance from ``u`` to ``v`` (for small graphs)."""
+    return np.array([nearest(graph, [u]) for u in range(graph.n_nodes)]).reshape(graph.n_nodes, graph.n_nodes)
 
 
 def distances_to_sets(ts: TransitionSystem, node_sets: list[np.ndarray]) -> np.ndarray:
@@ -81,14 +118,12 @@ def distances_to_sets(ts: TransitionSystem, node_sets: list[np.ndarray]) -> np.n
     One multi-source Dijkstra per set on the reversed TS (distance *to* a set =
     distance *from* it with every arc turned round), spread over the cores.
     """
-    # The TS's CSR has no parallel arcs or self-loops, so its transpose is the reversed graph.
-    reverse = csr_matrix((ts.weights, ts.indices, ts.indptr), shape=(ts.n_nodes, ts.n_nodes)).T.tocsr()
-    indptr, indices = reverse.indptr.astype(np.int64), reverse.indices.astype(np.int64)
-    weights = reverse.data.astype(np.float64)
+    reverse = Graph(*_transpose(ts.indptr.astype(np.int64), ts.indices.astype(np.int64),
+                                ts.weights.astype(np.float64)))
     D = np.empty((len(node_sets), ts.n_nodes))
 
     def fill(i: int) -> None:
-        multi_source_dijkstra(indptr, indices, weights, np.asarray(node_sets[i], dtype=np.int64), D[i])
+        D[i] = nearest(reverse, node_sets[i])
 
     with ThreadPoolExecutor(max_workers=max(1, min(len(node_sets), os.cpu_count() or 1))) as pool:
         list(pool.map(fill, range(len(node_sets))))

@@ -17,10 +17,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from scipy.sparse.csgraph import dijkstra
-
 from tlplan.relax.tables import LetterTables
-from tlplan.search.distances import arcs_graph, compile_dijkstra, distances_to_sets, nearest
+from tlplan.search.distances import all_pairs, arcs_graph, compile_dijkstra, distances_to_sets, nearest
 from tlplan.search.heuristics.table import HeuristicTable
 from tlplan.search.task import ProductTask
 
@@ -155,7 +153,7 @@ def _abstract_cost_to_go(tables: LetterTables, letter: _Moves, eps: _Moves, M: n
 
 def _epsilon_closure(tables: LetterTables, eps: _Moves, lam: float) -> np.ndarray:
     """``E[q, q1]``: cheapest chain of deletion moves from ``q`` to ``q1`` (0 on the diagonal)."""
-    return dijkstra(arcs_graph(tables.n_states, eps.src, eps.dst, lam * eps.weight), directed=True)
+    return all_pairs(arcs_graph(tables.n_states, eps.src, eps.dst, lam * eps.weight))
 
 
 def _rows(tables: LetterTables, letter: _Moves, H: np.ndarray, E: np.ndarray, target: np.ndarray, lam: float):

@@ -10,8 +10,6 @@ from __future__ import annotations
 import time
 
 import numpy as np
-from scipy.sparse import csr_matrix
-from scipy.sparse.csgraph import dijkstra
 
 from tlplan.relax.tables import LetterTables
 from tlplan.search.heuristics.table import HeuristicTable
@@ -51,6 +49,9 @@ def build(task: ProductTask, gamma: float | None = None, d_min: np.ndarray | Non
 
 def d_min_from_tables(tables: LetterTables) -> np.ndarray:
     """Fewest PA moves (letter or deletion) from each state to an accepting one."""
+    from scipy.sparse import csr_matrix  # imported here: scipy costs start-up, and only this uses it
+    from scipy.sparse.csgraph import dijkstra
+
     rows = np.repeat(np.arange(tables.n_states * tables.n_letters), np.diff(tables.step_indptr))
     tails = np.concatenate([rows // max(tables.n_letters, 1), np.repeat(np.arange(tables.n_states), np.diff(tables.eps_indptr))])
     heads = np.concatenate([tables.step_dst, tables.eps_dst]).astype(np.int64)
