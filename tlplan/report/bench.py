@@ -97,6 +97,7 @@ def report(runs, warm_s: float, command: str, machine: str, seed: int, n_nodes: 
         f"- date: {datetime.date.today().isoformat()}",
         f"- synthetic graph: {n_nodes:,} nodes (the paper's city graph: 378,040 nodes, 1,131,664 arcs), seed {seed};"
         " labels placed at random from the same seed; relaxed variants without the substituted propositions",
+        "- `make bench` runs the same with the default work folder; the whole run takes about 30 minutes",
         "- every row is one whole `tlplan solve` process; `runtime s` is precompute + search"
         " with the graph already loaded, `wall s` the whole process",
         "",
