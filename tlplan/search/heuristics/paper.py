@@ -39,8 +39,9 @@ def build(task: ProductTask, gamma: float | None = None, d_min: np.ndarray | Non
     d = d_min_from_tables(task.tables) if d_min is None else np.asarray(d_min, dtype=np.float64)
     if d.shape != (task.n_states,):
         raise ValueError(f"d_min has shape {d.shape}, expected ({task.n_states},)")
-    # gamma * inf stays inf (prune), but 0 * inf would be nan.
-    c0 = np.where(np.isinf(d), np.inf, gamma * d)
+    # gamma * inf stays inf (prune), but 0 * inf would be nan: multiply the finite ones only.
+    c0 = np.full_like(d, np.inf)
+    np.multiply(gamma, d, out=c0, where=np.isfinite(d))
     return HeuristicTable.constant(
         "paper", c0, task.ts.n_nodes, admissible=gamma == 0, consistent=gamma == 0,
         precompute_s=time.perf_counter() - t0, extra={"gamma": gamma},
