@@ -68,14 +68,14 @@ def solve_command(problem_file: Path, *, heuristic, engine, gamma, lam, time_lim
 
 def verify_command(problem_file: Path, solution_file: Path, cache_dir, quiet: bool) -> int:
     """``tlplan verify``: re-check a plan independently of the search; 0 valid, 1 not."""
-    from tlplan.planner import build_automata, load_env
+    from tlplan.planner import build_specification, load_env
     from tlplan.verify import Violation, verify_plan
 
     problem = load(problem_file, None, quiet=True)
     doc = read_solution(solution_file)
     lam = doc.get("lambda", problem.lam)
     ts = load_env(problem, cache_dir)
-    dfa, wfse, _ = build_automata(problem)
+    dfa, wfse = build_specification(problem)  # verify needs no product automaton
     try:
         verify_plan(ts, dfa, wfse, float(lam), doc)
     except Violation as violation:

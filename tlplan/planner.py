@@ -34,8 +34,8 @@ class Planning:
     timings: dict = field(default_factory=dict)
 
 
-def build_automata(problem: Problem) -> tuple[DFA, WFSE, RelaxedAutomaton]:
-    """Translate the problem's formula (or read its HOA file) and relax it."""
+def build_specification(problem: Problem) -> tuple[DFA, WFSE]:
+    """Translate the problem's formula (or read its HOA file) and build its WFSE."""
     from tlplan.logic.hoa import dfa_from_hoa
     from tlplan.logic.translate import translate
 
@@ -46,8 +46,14 @@ def build_automata(problem: Problem) -> tuple[DFA, WFSE, RelaxedAutomaton]:
             dfa = translate(problem.formula)
     with problem.located(("relaxations",)):
         wfse = wfse_of(problem.relaxations)
-        pa = relaxed_product(dfa, wfse)
-    return dfa, wfse, pa
+    return dfa, wfse
+
+
+def build_automata(problem: Problem) -> tuple[DFA, WFSE, RelaxedAutomaton]:
+    """The DFA, the WFSE and their relaxed product."""
+    dfa, wfse = build_specification(problem)
+    with problem.located(("relaxations",)):
+        return dfa, wfse, relaxed_product(dfa, wfse)
 
 
 def wfse_of(relaxations) -> WFSE:
