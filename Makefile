@@ -5,7 +5,7 @@ BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 TSTAMP := $(VENV)/.installed-test
 
-.PHONY: run test bench install install-test mona clean
+.PHONY: run test lint bench install install-test mona clean
 
 $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
@@ -16,7 +16,7 @@ $(STAMP): pyproject.toml | $(BIN)/python
 	touch $@
 
 $(TSTAMP): pyproject.toml | $(BIN)/python
-	$(BIN)/pip install -q -e '.[test]'
+	$(BIN)/pip install -q -e '.[test,lint]'
 	touch $@ $(STAMP)
 
 install: $(STAMP)
@@ -38,6 +38,11 @@ mona:
 test: $(TSTAMP) mona
 	@$(BIN)/python -m pytest -q; rc=$$?; \
 	if [ $$rc -eq 5 ]; then echo "make test: pytest collected no tests" >&2; exit 1; fi; exit $$rc
+
+# Style and static checks (configured in pyproject.toml).
+lint: $(TSTAMP)
+	$(BIN)/ruff check tlplan tests
+	$(BIN)/ruff format --check tlplan tests
 
 bench: $(STAMP)
 	$(BIN)/tlplan bench --output docs/benchmarks.md

@@ -23,8 +23,7 @@ from tlplan.env.cache import default_cache_dir
 
 PHI1 = "F (groceries & F (fuel & F bakery))"
 PHI2 = "(F lunch & F (groceries | coffee) & F bakery) | (F fuel & F (breakfast & F bookstore))"
-PHI3 = ("F lunch & F (groceries & F coffee) & F bakery & F (fuel & F (breakfast & F bookstore))"
-        " & (!rest U bakery)")
+PHI3 = "F lunch & F (groceries & F coffee) & F bakery & F (fuel & F (breakfast & F bookstore)) & (!rest U bakery)"
 RELAX1 = [{"from": "fuel", "to": "rest", "cost": 5}]
 RELAX23 = [{"from": "bakery", "to": "mall", "cost": 5}, {"from": "coffee", "to": "lunch", "cost": 3}]
 #: gamma values swept to choose the paper heuristic's best and faster scale, as the paper did.
@@ -56,15 +55,42 @@ class Workload:
 WORKLOADS = (
     Workload("phi1", PHI1, [], ("groceries", "fuel", "bakery"), 3, (27000,), "city-phi1.yaml"),
     Workload("phi1-relax", PHI1, RELAX1, ("groceries", "rest", "bakery"), 4, (27000,), "city-phi1-relax.yaml"),
-    Workload("phi2", PHI2, [], ("lunch", "groceries", "coffee", "bakery", "fuel", "breakfast", "bookstore"),
-             7, (500, 800), "city-phi2.yaml"),
-    Workload("phi2-relax", PHI2, RELAX23, ("lunch", "groceries", "fuel", "breakfast", "bookstore", "mall"),
-             9, (500, 800), "city-phi2-relax.yaml"),
-    Workload("phi3", PHI3, [], ("lunch", "groceries", "coffee", "bakery", "fuel", "breakfast", "bookstore", "rest"),
-             8, (2000, 5000), "city-phi3.yaml"),
-    Workload("phi3-relax", PHI3, RELAX23,
-             ("lunch", "groceries", "fuel", "breakfast", "bookstore", "rest", "mall"), 9, (2000, 5000),
-             "city-phi3-relax.yaml"),
+    Workload(
+        "phi2",
+        PHI2,
+        [],
+        ("lunch", "groceries", "coffee", "bakery", "fuel", "breakfast", "bookstore"),
+        7,
+        (500, 800),
+        "city-phi2.yaml",
+    ),
+    Workload(
+        "phi2-relax",
+        PHI2,
+        RELAX23,
+        ("lunch", "groceries", "fuel", "breakfast", "bookstore", "mall"),
+        9,
+        (500, 800),
+        "city-phi2-relax.yaml",
+    ),
+    Workload(
+        "phi3",
+        PHI3,
+        [],
+        ("lunch", "groceries", "coffee", "bakery", "fuel", "breakfast", "bookstore", "rest"),
+        8,
+        (2000, 5000),
+        "city-phi3.yaml",
+    ),
+    Workload(
+        "phi3-relax",
+        PHI3,
+        RELAX23,
+        ("lunch", "groceries", "fuel", "breakfast", "bookstore", "rest", "mall"),
+        9,
+        (2000, 5000),
+        "city-phi3-relax.yaml",
+    ),
 )
 
 #: The paper's Table I (Python 3.9, i9 desktop, NYC graph): runtime s, nodes searched, cost.
@@ -74,8 +100,11 @@ PAPER_TABLE = {
     "phi2": {"h0": (28, 1643956, 28996), 500: (10.8, 669695, 28996), 800: (6.58, 460877, 33654)},
     "phi2-relax": {"h0": (233.8, 1364344, 22746.3), 500: (68.3, 611298, 22766.5), 800: (44.98, 422999, 29973.8)},
     "phi3": {"h0": (237.17, 13941839, 81844), 2000: (53.04, 3757966, 81850), 5000: (16.87, 1216287, 84446)},
-    "phi3-relax": {"h0": (2957.40, 20333049, 78199), 2000: (520.96, 4493701, 94626.48),
-                   5000: (269.6, 2507799, 94626.48)},
+    "phi3-relax": {
+        "h0": (2957.40, 20333049, 78199),
+        2000: (520.96, 4493701, 94626.48),
+        5000: (269.6, 2507799, 94626.48),
+    },
 }
 
 
@@ -110,8 +139,12 @@ def synthetic_graph(workdir: Path, seed: int, n_nodes: int = CITY_NODES) -> tupl
     n_arcs = CITY_ARCS if n_nodes == CITY_NODES else round(n_nodes * CITY_ARCS / CITY_NODES)
     gr, co = workdir / f"city-{n_nodes}-{seed}.gr", workdir / f"city-{n_nodes}-{seed}.co"
     if not (gr.exists() and co.exists()):
-        write_dimacs(road_network(n_nodes, n_arcs, seed=seed), gr, co,
-                     comment=f"tlplan synthetic road network, {n_nodes} nodes, seed {seed}")
+        write_dimacs(
+            road_network(n_nodes, n_arcs, seed=seed),
+            gr,
+            co,
+            comment=f"tlplan synthetic road network, {n_nodes} nodes, seed {seed}",
+        )
     return gr, co
 
 
@@ -135,11 +168,26 @@ def synthetic_problem(workload: Workload, gr: Path, co: Path, workdir: Path, see
     return path
 
 
-def run_solve(problem: Path, heuristic: str, engine: str, gamma: float | None, cache_dir: Path,
-              time_limit: float) -> tuple[dict, float, str | None]:
+def run_solve(
+    problem: Path, heuristic: str, engine: str, gamma: float | None, cache_dir: Path, time_limit: float
+) -> tuple[dict, float, str | None]:
     """One ``tlplan solve`` process; returns its JSON document, wall time and error text."""
-    cmd = [sys.executable, "-m", "tlplan.cli", "solve", str(problem), "-q", "--heuristic", heuristic,
-           "--engine", engine, "--cache-dir", str(cache_dir), "--time-limit", str(time_limit)]
+    cmd = [
+        sys.executable,
+        "-m",
+        "tlplan.cli",
+        "solve",
+        str(problem),
+        "-q",
+        "--heuristic",
+        heuristic,
+        "--engine",
+        engine,
+        "--cache-dir",
+        str(cache_dir),
+        "--time-limit",
+        str(time_limit),
+    ]
     if gamma is not None:
         cmd += ["--gamma", str(gamma)]
     t0 = time.perf_counter()
@@ -172,9 +220,11 @@ def _same(a: float, b: float) -> bool:
     return abs(a - b) <= 1e-9 * max(1.0, abs(b))
 
 
-def bench_workload(workload: Workload, graph: str, problem: Path, cache_dir: Path, time_limit: float,
-                   sweep: bool, progress) -> list[Run]:
+def bench_workload(
+    workload: Workload, graph: str, problem: Path, cache_dir: Path, time_limit: float, sweep: bool, progress
+) -> list[Run]:
     """All runs of one workload on one graph."""
+
     def measure(method, heuristic, engine, gamma):
         progress(f"{graph} {workload.name}: {method}")
         doc, wall, error = run_solve(problem, heuristic, engine, gamma, cache_dir, time_limit)
@@ -199,9 +249,17 @@ def warm_supermarket(cache_dir: Path) -> float:
     return time.perf_counter() - t0
 
 
-def run_bench(output: Path | None, workdir: Path | None, seed: int, names: list[str] | None,
-              city: bool, sweep: bool, time_limit: float, n_nodes: int = CITY_NODES,
-              progress=lambda text: None) -> str:
+def run_bench(
+    output: Path | None,
+    workdir: Path | None,
+    seed: int,
+    names: list[str] | None,
+    city: bool,
+    sweep: bool,
+    time_limit: float,
+    n_nodes: int = CITY_NODES,
+    progress=lambda text: None,
+) -> str:
     """Run the benchmark and return (and write) the Markdown report."""
     from tlplan.report.bench import report
 
@@ -213,13 +271,15 @@ def run_bench(output: Path | None, workdir: Path | None, seed: int, names: list[
     gr, co = synthetic_graph(workdir, seed, n_nodes)
     runs: list[Run] = []
     for w in chosen:
-        runs += bench_workload(w, "synthetic", synthetic_problem(w, gr, co, workdir, seed), cache_dir,
-                               time_limit, sweep, progress)
+        runs += bench_workload(
+            w, "synthetic", synthetic_problem(w, gr, co, workdir, seed), cache_dir, time_limit, sweep, progress
+        )
     problems_dir = Path(__file__).resolve().parent.parent / "problems"
     if city:
         for w in chosen:
-            runs += bench_workload(w, "liechtenstein", problems_dir / w.city_problem, cache_dir, time_limit,
-                                   False, progress)
+            runs += bench_workload(
+                w, "liechtenstein", problems_dir / w.city_problem, cache_dir, time_limit, False, progress
+            )
     progress("warm start of problems/supermarket.yaml")
     warm = warm_supermarket(cache_dir)
     command = "tlplan bench " + " ".join(sys.argv[2:]) if sys.argv[1:2] == ["bench"] else "tlplan bench"

@@ -50,17 +50,42 @@ def cache_option(command):
 def search_options(command):
     """Options shared by every command that runs a search."""
     options = [
-        click.option("--heuristic", type=click.Choice(HEURISTICS), default=None,
-                     help="admissible (optimal, default), zero (Dijkstra, optimal) or paper (gamma*d_min, fast, not optimal)."),
-        click.option("--engine", type=click.Choice(ENGINES), default="kernel", show_default=True,
-                     help="kernel (compiled), reference (the paper's Alg. 1 in Python) or explicit (networkx product)."),
-        click.option("--gamma", type=click.FloatRange(min=0), default=None,
-                     help="Scale of the paper heuristic (default: the problem's gamma:, else 10)."),
-        click.option("--lambda", "lam", type=click.FloatRange(min=0), default=None,
-                     help="Weight of the relaxation penalty in J = travel + lambda*penalty (default: the problem's lambda:, else 1)."),
-        click.option("--time-limit", type=click.FloatRange(min=0), default=None, help="Stop after S seconds of search."),
+        click.option(
+            "--heuristic",
+            type=click.Choice(HEURISTICS),
+            default=None,
+            help="admissible (optimal, default), zero (Dijkstra, optimal) or paper (gamma*d_min, fast, not optimal).",
+        ),
+        click.option(
+            "--engine",
+            type=click.Choice(ENGINES),
+            default="kernel",
+            show_default=True,
+            help="kernel (compiled), reference (the paper's Alg. 1 in Python) or explicit (networkx product).",
+        ),
+        click.option(
+            "--gamma",
+            type=click.FloatRange(min=0),
+            default=None,
+            help="Scale of the paper heuristic (default: the problem's gamma:, else 10).",
+        ),
+        click.option(
+            "--lambda",
+            "lam",
+            type=click.FloatRange(min=0),
+            default=None,
+            help="Weight of the relaxation penalty in J = travel + lambda*penalty (default: the problem's lambda:, else 1).",
+        ),
+        click.option(
+            "--time-limit", type=click.FloatRange(min=0), default=None, help="Stop after S seconds of search."
+        ),
         click.option("--max-expanded", type=click.IntRange(min=0), default=None, help="Stop after N expansions."),
-        click.option("--memory-limit", type=click.FloatRange(min=1), default=None, help="Stop when the search has taken MB of memory (its arrays, or the growth of the process)."),
+        click.option(
+            "--memory-limit",
+            type=click.FloatRange(min=1),
+            default=None,
+            help="Stop when the search has taken MB of memory (its arrays, or the growth of the process).",
+        ),
         cache_option,
     ]
     for option in reversed(options):
@@ -77,32 +102,72 @@ def main():
 @main.command()
 @click.argument("problem_file", type=click.Path(dir_okay=False, path_type=Path))
 @search_options
-@click.option("-o", "--output", type=click.Path(dir_okay=False, path_type=Path), default=None,
-              help="Write the JSON here (atomically) instead of stdout.")
-@click.option("--geojson", type=click.Path(dir_okay=False, path_type=Path), default=None,
-              help="Also write the trajectory and labelled nodes as GeoJSON (OSM/GraphML problems).")
+@click.option(
+    "-o",
+    "--output",
+    type=click.Path(dir_okay=False, path_type=Path),
+    default=None,
+    help="Write the JSON here (atomically) instead of stdout.",
+)
+@click.option(
+    "--geojson",
+    type=click.Path(dir_okay=False, path_type=Path),
+    default=None,
+    help="Also write the trajectory and labelled nodes as GeoJSON (OSM/GraphML problems).",
+)
 @click.option("-q", "--quiet", is_flag=True, help="No summary or warnings on stderr.")
 @user_errors
-def solve(problem_file, heuristic, engine, gamma, lam, time_limit, max_expanded, memory_limit,
-          cache_dir, output, geojson, quiet):
+def solve(
+    problem_file,
+    heuristic,
+    engine,
+    gamma,
+    lam,
+    time_limit,
+    max_expanded,
+    memory_limit,
+    cache_dir,
+    output,
+    geojson,
+    quiet,
+):
     """Solve PROBLEM_FILE and print the plan as JSON."""
     from tlplan.commands import solve_command
 
     code = solve_command(
-        problem_file, heuristic=heuristic, engine=engine, gamma=gamma, lam=lam,
-        time_limit=time_limit, max_expanded=max_expanded, memory_limit=memory_limit,
-        cache_dir=cache_dir, output=output, geojson=geojson, quiet=quiet,
+        problem_file,
+        heuristic=heuristic,
+        engine=engine,
+        gamma=gamma,
+        lam=lam,
+        time_limit=time_limit,
+        max_expanded=max_expanded,
+        memory_limit=memory_limit,
+        cache_dir=cache_dir,
+        output=output,
+        geojson=geojson,
+        quiet=quiet,
     )
     sys.exit(code)
 
 
 @main.command()
 @click.argument("formula")
-@click.option("--relax", "rules", multiple=True, metavar="RULE",
-              help="A relaxation rule: a->b:5 (substitution), a->~:12 (deletion), ~->b:3 (insertion).")
+@click.option(
+    "--relax",
+    "rules",
+    multiple=True,
+    metavar="RULE",
+    help="A relaxation rule: a->b:5 (substitution), a->~:12 (deletion), ~->b:3 (insertion).",
+)
 @click.option("--format", "fmt", type=click.Choice(["text", "json", "dot", "hoa"]), default="text", show_default=True)
-@click.option("--backend", type=click.Choice(["native", "spot"]), default="native", show_default=True,
-              help="Translate with tlplan's own translator or with Spot (when `import spot` works).")
+@click.option(
+    "--backend",
+    type=click.Choice(["native", "spot"]),
+    default="native",
+    show_default=True,
+    help="Translate with tlplan's own translator or with Spot (when `import spot` works).",
+)
 @user_errors
 def automaton(formula, rules, fmt, backend):
     """Print the DFA of FORMULA, or the relaxed specification automaton when rules are given."""
@@ -130,21 +195,47 @@ def verify(problem_file, solution_file, cache_dir, quiet):
 
 
 @main.command()
-@click.option("--output", type=click.Path(dir_okay=False, path_type=Path), default=None,
-              help="Write the Markdown report here (make bench: docs/benchmarks.md); else stdout.")
-@click.option("--workdir", type=click.Path(file_okay=False, path_type=Path), default=None,
-              help="Where the synthetic graph, problems and caches go (default: the tlplan cache dir).")
+@click.option(
+    "--output",
+    type=click.Path(dir_okay=False, path_type=Path),
+    default=None,
+    help="Write the Markdown report here (make bench: docs/benchmarks.md); else stdout.",
+)
+@click.option(
+    "--workdir",
+    type=click.Path(file_okay=False, path_type=Path),
+    default=None,
+    help="Where the synthetic graph, problems and caches go (default: the tlplan cache dir).",
+)
 @click.option("--seed", type=int, default=1, show_default=True, help="Seed of the synthetic graph and labels.")
-@click.option("--workload", "names", multiple=True,
-              type=click.Choice(["phi1", "phi1-relax", "phi2", "phi2-relax", "phi3", "phi3-relax"]),
-              help="Run only these workloads (repeatable; default all six).")
+@click.option(
+    "--workload",
+    "names",
+    multiple=True,
+    type=click.Choice(["phi1", "phi1-relax", "phi2", "phi2-relax", "phi3", "phi3-relax"]),
+    help="Run only these workloads (repeatable; default all six).",
+)
 @click.option("--city/--no-city", default=True, show_default=True, help="Also run the tasks on Liechtenstein.")
-@click.option("--sweep/--no-sweep", default=True, show_default=True,
-              help="Choose the paper heuristic's gammas by a sweep, as the paper did (else its own gammas).")
-@click.option("--time-limit", type=click.FloatRange(min=1), default=300, show_default=True,
-              help="Search time limit of each run, seconds.")
-@click.option("--nodes", type=click.IntRange(min=100), default=378_040, show_default=True,
-              help="Size of the synthetic graph (arcs scale with it); smaller for a quick look.")
+@click.option(
+    "--sweep/--no-sweep",
+    default=True,
+    show_default=True,
+    help="Choose the paper heuristic's gammas by a sweep, as the paper did (else its own gammas).",
+)
+@click.option(
+    "--time-limit",
+    type=click.FloatRange(min=1),
+    default=300,
+    show_default=True,
+    help="Search time limit of each run, seconds.",
+)
+@click.option(
+    "--nodes",
+    type=click.IntRange(min=100),
+    default=378_040,
+    show_default=True,
+    help="Size of the synthetic graph (arcs scale with it); smaller for a quick look.",
+)
 @user_errors
 def bench(output, workdir, seed, names, city, sweep, time_limit, nodes):
     """Measure the paper's Table I workloads with every engine and heuristic."""
@@ -153,8 +244,17 @@ def bench(output, workdir, seed, names, city, sweep, time_limit, nodes):
     from tlplan.bench import run_bench
 
     console = Console(stderr=True)
-    text = run_bench(output, workdir, seed, list(names) or None, city, sweep, time_limit, nodes,
-                     progress=lambda msg: console.log(msg))
+    text = run_bench(
+        output,
+        workdir,
+        seed,
+        list(names) or None,
+        city,
+        sweep,
+        time_limit,
+        nodes,
+        progress=lambda msg: console.log(msg),
+    )
     if output is None:
         click.echo(text, nl=False)
 
@@ -162,14 +262,34 @@ def bench(output, workdir, seed, names, city, sweep, time_limit, nodes):
 def report_options(command):
     """Options of the commands that print rows of searches (sweep-gamma, study)."""
     options = [
-        click.option("--engine", type=click.Choice(ENGINES), default="kernel", show_default=True,
-                     help="Search engine of every run."),
-        click.option("--lambda", "lam", type=click.FloatRange(min=0), default=None,
-                     help="Weight of the relaxation penalty (default: the problem's lambda:, else 1)."),
-        click.option("--csv", "csv_file", type=click.Path(dir_okay=False, path_type=Path), default=None,
-                     help="Also write the rows as CSV here."),
-        click.option("--plot", "plot_file", type=click.Path(dir_okay=False, path_type=Path), default=None,
-                     help="Also draw cost, runtime and nodes expanded as a PNG here."),
+        click.option(
+            "--engine",
+            type=click.Choice(ENGINES),
+            default="kernel",
+            show_default=True,
+            help="Search engine of every run.",
+        ),
+        click.option(
+            "--lambda",
+            "lam",
+            type=click.FloatRange(min=0),
+            default=None,
+            help="Weight of the relaxation penalty (default: the problem's lambda:, else 1).",
+        ),
+        click.option(
+            "--csv",
+            "csv_file",
+            type=click.Path(dir_okay=False, path_type=Path),
+            default=None,
+            help="Also write the rows as CSV here.",
+        ),
+        click.option(
+            "--plot",
+            "plot_file",
+            type=click.Path(dir_okay=False, path_type=Path),
+            default=None,
+            help="Also draw cost, runtime and nodes expanded as a PNG here.",
+        ),
         cache_option,
         click.option("-q", "--quiet", is_flag=True, help="No progress bar, table or warnings on stderr."),
     ]
@@ -180,8 +300,12 @@ def report_options(command):
 
 @main.command("sweep-gamma")
 @click.argument("problem_file", type=click.Path(dir_okay=False, path_type=Path))
-@click.option("--gammas", required=True, metavar="LIST",
-              help="Comma-separated gammas and start:stop:step ranges, e.g. 0,1,2,4 or 0:30000:500.")
+@click.option(
+    "--gammas",
+    required=True,
+    metavar="LIST",
+    help="Comma-separated gammas and start:stop:step ranges, e.g. 0,1,2,4 or 0:30000:500.",
+)
 @report_options
 @user_errors
 def sweep_gamma(problem_file, gammas, engine, lam, csv_file, plot_file, cache_dir, quiet):
@@ -192,15 +316,26 @@ def sweep_gamma(problem_file, gammas, engine, lam, csv_file, plot_file, cache_di
     """
     from tlplan.commands import sweep_gamma_command
 
-    sys.exit(sweep_gamma_command(problem_file, gammas, engine=engine, lam=lam, cache_dir=cache_dir,
-                                 csv_file=csv_file, plot_file=plot_file, quiet=quiet))
+    sys.exit(
+        sweep_gamma_command(
+            problem_file,
+            gammas,
+            engine=engine,
+            lam=lam,
+            cache_dir=cache_dir,
+            csv_file=csv_file,
+            plot_file=plot_file,
+            quiet=quiet,
+        )
+    )
 
 
 @main.command()
 @click.argument("problem_file", type=click.Path(dir_okay=False, path_type=Path))
 @click.argument("solution_file", type=click.Path(dir_okay=False, path_type=Path))
-@click.option("-o", "--output", type=click.Path(dir_okay=False, path_type=Path), required=True,
-              help="The PNG to write.")
+@click.option(
+    "-o", "--output", type=click.Path(dir_okay=False, path_type=Path), required=True, help="The PNG to write."
+)
 @cache_option
 @user_errors
 def plot(problem_file, solution_file, output, cache_dir):
@@ -217,32 +352,68 @@ def study():
 
 @study.command("random-labels")
 @click.argument("problem_file", type=click.Path(dir_okay=False, path_type=Path))
-@click.option("--seeds", required=True, metavar="LIST",
-              help="random_labels seeds: comma-separated integers and start:stop:step ranges, e.g. 1:20:1.")
-@click.option("--gamma", type=click.FloatRange(min=0), default=4, show_default=True, help="Scale of the paper heuristic.")
+@click.option(
+    "--seeds",
+    required=True,
+    metavar="LIST",
+    help="random_labels seeds: comma-separated integers and start:stop:step ranges, e.g. 1:20:1.",
+)
+@click.option(
+    "--gamma", type=click.FloatRange(min=0), default=4, show_default=True, help="Scale of the paper heuristic."
+)
 @report_options
 @user_errors
 def study_random_labels(problem_file, seeds, gamma, engine, lam, csv_file, plot_file, cache_dir, quiet):
     """Re-place PROBLEM_FILE's random_labels with each seed; solve with h0 and gamma*d_min (Fig. 6a)."""
     from tlplan.commands import study_command
 
-    sys.exit(study_command("random-labels", problem_file, seeds, gamma=gamma, engine=engine, lam=lam,
-                           cache_dir=cache_dir, csv_file=csv_file, plot_file=plot_file, quiet=quiet))
+    sys.exit(
+        study_command(
+            "random-labels",
+            problem_file,
+            seeds,
+            gamma=gamma,
+            engine=engine,
+            lam=lam,
+            cache_dir=cache_dir,
+            csv_file=csv_file,
+            plot_file=plot_file,
+            quiet=quiet,
+        )
+    )
 
 
 @study.command("env-size")
 @click.argument("problem_file", type=click.Path(dir_okay=False, path_type=Path))
-@click.option("--sizes", required=True, metavar="LIST",
-              help="Grid sides N (an N x N grid each): comma-separated integers and ranges, e.g. 5,10,20:170:30.")
-@click.option("--gamma", type=click.FloatRange(min=0), default=10, show_default=True, help="Scale of the paper heuristic.")
+@click.option(
+    "--sizes",
+    required=True,
+    metavar="LIST",
+    help="Grid sides N (an N x N grid each): comma-separated integers and ranges, e.g. 5,10,20:170:30.",
+)
+@click.option(
+    "--gamma", type=click.FloatRange(min=0), default=10, show_default=True, help="Scale of the paper heuristic."
+)
 @report_options
 @user_errors
 def study_env_size(problem_file, sizes, gamma, engine, lam, csv_file, plot_file, cache_dir, quiet):
     """Resize PROBLEM_FILE's grid to each N x N; solve with h0 and gamma*d_min (Fig. 6b)."""
     from tlplan.commands import study_command
 
-    sys.exit(study_command("env-size", problem_file, sizes, gamma=gamma, engine=engine, lam=lam,
-                           cache_dir=cache_dir, csv_file=csv_file, plot_file=plot_file, quiet=quiet))
+    sys.exit(
+        study_command(
+            "env-size",
+            problem_file,
+            sizes,
+            gamma=gamma,
+            engine=engine,
+            lam=lam,
+            cache_dir=cache_dir,
+            csv_file=csv_file,
+            plot_file=plot_file,
+            quiet=quiet,
+        )
+    )
 
 
 if __name__ == "__main__":

@@ -34,8 +34,21 @@ def load(problem_file: Path, lam: float | None, quiet: bool):
     return problem
 
 
-def solve_command(problem_file: Path, *, heuristic, engine, gamma, lam, time_limit, max_expanded,
-                  memory_limit, cache_dir, output, geojson, quiet) -> int:
+def solve_command(
+    problem_file: Path,
+    *,
+    heuristic,
+    engine,
+    gamma,
+    lam,
+    time_limit,
+    max_expanded,
+    memory_limit,
+    cache_dir,
+    output,
+    geojson,
+    quiet,
+) -> int:
     """``tlplan solve``: one problem, one search, the JSON document out."""
     from tlplan.planner import build, run_search
     from tlplan.report.output import emit
@@ -63,7 +76,6 @@ def solve_command(problem_file: Path, *, heuristic, engine, gamma, lam, time_lim
 
         print_summary(doc)
     return exit_status(doc)
-
 
 
 def verify_command(problem_file: Path, solution_file: Path, cache_dir, quiet: bool) -> int:
@@ -151,11 +163,21 @@ def progress_bar(total: int, quiet: bool):
     return bar()
 
 
-def sweep_gamma_command(problem_file: Path, gammas: str, *, engine: str, lam, cache_dir,
-                        csv_file: Path | None, plot_file: Path | None, quiet: bool) -> int:
+def sweep_gamma_command(
+    problem_file: Path,
+    gammas: str,
+    *,
+    engine: str,
+    lam,
+    cache_dir,
+    csv_file: Path | None,
+    plot_file: Path | None,
+    quiet: bool,
+) -> int:
     """``tlplan sweep-gamma``: h0, then the paper heuristic at each gamma, on one built problem."""
     from tlplan.planner import build
-    from tlplan.report.sweep import exit_status as sweep_status, parse_gammas, sweep_gamma
+    from tlplan.report.sweep import exit_status as sweep_status
+    from tlplan.report.sweep import parse_gammas, sweep_gamma
 
     values = parse_gammas(gammas)
     planning = build(load(problem_file, lam, quiet), cache_dir)
@@ -169,14 +191,28 @@ def sweep_gamma_command(problem_file: Path, gammas: str, *, engine: str, lam, ca
     return sweep_status(rows)
 
 
-def study_command(kind: str, problem_file: Path, values: str, *, gamma: float, engine: str, lam,
-                  cache_dir, csv_file: Path | None, plot_file: Path | None, quiet: bool) -> int:
+def study_command(
+    kind: str,
+    problem_file: Path,
+    values: str,
+    *,
+    gamma: float,
+    engine: str,
+    lam,
+    cache_dir,
+    csv_file: Path | None,
+    plot_file: Path | None,
+    quiet: bool,
+) -> int:
     """``tlplan study random-labels|env-size``: h0 against the paper heuristic over
     ``random_labels`` seeds or ``N x N`` grid sizes (the paper's Fig. 6)."""
-    from tlplan.report.sweep import exit_status as study_status, parse_values, study
+    from tlplan.report.sweep import exit_status as study_status
+    from tlplan.report.sweep import parse_values, study
 
-    key, option, xlabel = {"random-labels": ("seed", "--seeds", "random_labels seed"),
-                           "env-size": ("side", "--sizes", "environment size |X| (states)")}[kind]
+    key, option, xlabel = {
+        "random-labels": ("seed", "--seeds", "random_labels seed"),
+        "env-size": ("side", "--sizes", "environment size |X| (states)"),
+    }[kind]
     variants = {key: parse_values(values, option, integer=True)}
     problem = load(problem_file, lam, quiet)
     with progress_bar(len(variants[key]), quiet) as step:

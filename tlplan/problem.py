@@ -21,8 +21,24 @@ from pathlib import Path
 
 from tlplan.errors import FormulaError, ProblemError, TlplanError
 from tlplan.schema import (
-    Bool, DictOf, Enum, Int, ListOf, LocatedYAML, Map, Nullable, Number, OneOf, OneOrList, Str,
-    Tuple, Variant, fail, format_path, load_yaml, show,
+    Bool,
+    DictOf,
+    Enum,
+    Int,
+    ListOf,
+    LocatedYAML,
+    Map,
+    Nullable,
+    Number,
+    OneOf,
+    OneOrList,
+    Str,
+    Tuple,
+    Variant,
+    fail,
+    format_path,
+    load_yaml,
+    show,
 )
 
 __all__ = ["Problem", "load_problem", "with_overrides", "PROP_PATTERN", "HEURISTICS", "NETWORK_TYPES"]
@@ -46,48 +62,75 @@ def _single_cell_hint(value, path, doc):
 
 
 CELLS = ListOf(CELL, what="a list of [row, col] cells", check=_single_cell_hint)
-RECT = Tuple(Int(min=0), Int(min=0), Int(min=0), Int(min=0),
-             what="an [r0, c0, r1, c1] rectangle of integers >= 0 with r0 <= r1 and c0 <= c1",
-             check=lambda r: r[0] <= r[2] and r[1] <= r[3])
+RECT = Tuple(
+    Int(min=0),
+    Int(min=0),
+    Int(min=0),
+    Int(min=0),
+    what="an [r0, c0, r1, c1] rectangle of integers >= 0 with r0 <= r1 and c0 <= c1",
+    check=lambda r: r[0] <= r[2] and r[1] <= r[3],
+)
 NODE_ID = OneOf(Int(), Str(), what="a node id (an integer or a string)")
-LATLON = Tuple(Number(min=-90, max=90), Number(min=-180, max=180),
-               what="a [lat, lon] point in degrees (lat in [-90, 90], lon in [-180, 180])")
+LATLON = Tuple(
+    Number(min=-90, max=90),
+    Number(min=-180, max=180),
+    what="a [lat, lon] point in degrees (lat in [-90, 90], lon in [-180, 180])",
+)
 XY = Tuple(Number(), Number(), what="a [lat, lon] (or [y, x]) point of numbers")
-TAG_VALUE = OneOf(Str(), Enum(True), ListOf(Str(), what="a non-empty list of strings", min_len=1),
-                  what="a string, a list of strings or true")
+TAG_VALUE = OneOf(
+    Str(),
+    Enum(True),
+    ListOf(Str(), what="a non-empty list of strings", min_len=1),
+    what="a string, a list of strings or true",
+)
 TAGS = DictOf(Str(what="a tag key"), TAG_VALUE, what="a tag query like {amenity: fuel}", min_len=1)
 
 
 def _node_ref(point, tags: bool):
     """Validator of one node reference (or label entry) on a graph."""
     if tags:
-        entry = Map(optional={"tags": TAGS, "point": point}, exactly_one=[("tags", "point")],
-                    what="{tags: {...}} or {point: [lat, lon]}")
+        entry = Map(
+            optional={"tags": TAGS, "point": point},
+            exactly_one=[("tags", "point")],
+            what="{tags: {...}} or {point: [lat, lon]}",
+        )
         return OneOf(Int(), Str(), entry, what="a node id, {tags: {...}} or {point: [lat, lon]}")
     entry = Map(required={"point": point}, what="{point: [lat, lon]}")
     return OneOf(Int(), Str(), entry, what="a node id or {point: [lat, lon]}")
 
 
-COUNT = OneOf(Int(min=0), Tuple(Int(min=0), Int(min=0), what="a [min, max] range with 0 <= min <= max",
-                                check=lambda r: r[0] <= r[1]),
-              what="a count (an integer >= 0) or a [min, max] range")
-RANDOM_LABELS = Map(required={"counts": DictOf(PROP, COUNT, what="a mapping of propositions to counts")},
-                    optional={"seed": (Int(min=0), 0), "exclude_start": (Bool(), True)},
-                    what="a mapping {seed: N, counts: {...}}")
+COUNT = OneOf(
+    Int(min=0),
+    Tuple(Int(min=0), Int(min=0), what="a [min, max] range with 0 <= min <= max", check=lambda r: r[0] <= r[1]),
+    what="a count (an integer >= 0) or a [min, max] range",
+)
+RANDOM_LABELS = Map(
+    required={"counts": DictOf(PROP, COUNT, what="a mapping of propositions to counts")},
+    optional={"seed": (Int(min=0), 0), "exclude_start": (Bool(), True)},
+    what="a mapping {seed: N, counts: {...}}",
+)
 
 KIND_SCHEMAS = {
     "grid": Map(
         required={"size": Tuple(Int(min=1), Int(min=1), what="a [rows, cols] size of integers >= 1")},
-        optional={"connectivity": (Enum(4, 8), 4), "obstacles": (CELLS, []),
-                  "obstacle_rects": ListOf(RECT, what="a list of [r0, c0, r1, c1] rectangles")},
-        what="a grid mapping {size: [rows, cols], ...}"),
-    "osm": Map(optional={"file": FILE, "place": Str(what="a place name"),
-                         "network_type": (Enum(*NETWORK_TYPES), "drive")},
-               exactly_one=[("file", "place")], what="an osm mapping {file: FILE} or {place: NAME}"),
-    "graphml": Map(required={"file": FILE}, optional={"weight": (Str(what="an edge attribute name"), "length")},
-                   what="a graphml mapping {file: FILE}"),
-    "dimacs": Map(required={"graph": FILE}, optional={"coordinates": FILE},
-                  what="a dimacs mapping {graph: FILE.gr}"),
+        optional={
+            "connectivity": (Enum(4, 8), 4),
+            "obstacles": (CELLS, []),
+            "obstacle_rects": ListOf(RECT, what="a list of [r0, c0, r1, c1] rectangles"),
+        },
+        what="a grid mapping {size: [rows, cols], ...}",
+    ),
+    "osm": Map(
+        optional={"file": FILE, "place": Str(what="a place name"), "network_type": (Enum(*NETWORK_TYPES), "drive")},
+        exactly_one=[("file", "place")],
+        what="an osm mapping {file: FILE} or {place: NAME}",
+    ),
+    "graphml": Map(
+        required={"file": FILE},
+        optional={"weight": (Str(what="an edge attribute name"), "length")},
+        what="a graphml mapping {file: FILE}",
+    ),
+    "dimacs": Map(required={"graph": FILE}, optional={"coordinates": FILE}, what="a dimacs mapping {graph: FILE.gr}"),
 }
 _LABEL_VALUES = {
     "grid": CELLS,
@@ -95,18 +138,32 @@ _LABEL_VALUES = {
     "graphml": OneOrList(_node_ref(XY, True), what="a list of node ids, {tags: {...}} or {point: [lat, lon]}"),
     "dimacs": OneOrList(_node_ref(XY, False), what="a list of node ids or {point: [lat, lon]}"),
 }
-_STARTS = {"grid": CELL, "osm": _node_ref(LATLON, False), "graphml": _node_ref(XY, False),
-           "dimacs": _node_ref(XY, False)}
-ENVIRONMENT = Variant({
-    kind: Map(required={kind: KIND_SCHEMAS[kind], "start": _STARTS[kind]},
-              optional={"labels": (DictOf(PROP, _LABEL_VALUES[kind], what="a mapping of propositions to nodes"), {}),
-                        "random_labels": RANDOM_LABELS},
-              what="an environment mapping")
-    for kind in ENV_KINDS
-}, what="an environment mapping with one of grid, osm, graphml, dimacs")
+_STARTS = {
+    "grid": CELL,
+    "osm": _node_ref(LATLON, False),
+    "graphml": _node_ref(XY, False),
+    "dimacs": _node_ref(XY, False),
+}
+ENVIRONMENT = Variant(
+    {
+        kind: Map(
+            required={kind: KIND_SCHEMAS[kind], "start": _STARTS[kind]},
+            optional={
+                "labels": (DictOf(PROP, _LABEL_VALUES[kind], what="a mapping of propositions to nodes"), {}),
+                "random_labels": RANDOM_LABELS,
+            },
+            what="an environment mapping",
+        )
+        for kind in ENV_KINDS
+    },
+    what="an environment mapping with one of grid, osm, graphml, dimacs",
+)
 
-FORMULA = OneOf(Str(what="a formula string"), Map(required={"hoa": FILE}, what="{hoa: FILE}"),
-                what="a formula string or {hoa: FILE}")
+FORMULA = OneOf(
+    Str(what="a formula string"),
+    Map(required={"hoa": FILE}, what="{hoa: FILE}"),
+    what="a formula string or {hoa: FILE}",
+)
 
 
 def _check_edit(value, path, doc, same_ok=False):
@@ -117,13 +174,17 @@ def _check_edit(value, path, doc, same_ok=False):
         fail(f"from and to are the same proposition {a!r} (the rule would change nothing)", path)
 
 
-RULE = Map(required={"from": Nullable(PROP), "to": Nullable(PROP), "cost": Number(min=0)},
-           what="a rule {from: PROP, to: PROP, cost: NUMBER}", check=_check_edit)
+RULE = Map(
+    required={"from": Nullable(PROP), "to": Nullable(PROP), "cost": Number(min=0)},
+    what="a rule {from: PROP, to: PROP, cost: NUMBER}",
+    check=_check_edit,
+)
 STATE = OneOf(Str(), Int(), what="a state name (a string or an integer)")
-TRANSITION = Map(required={"src": STATE, "dst": STATE, "from": Nullable(PROP), "to": Nullable(PROP),
-                           "cost": Number(min=0)},
-                 what="a transition {src, dst, from, to, cost}",
-                 check=lambda v, p, d: _check_edit(v, p, d, same_ok=v["src"] != v["dst"]))
+TRANSITION = Map(
+    required={"src": STATE, "dst": STATE, "from": Nullable(PROP), "to": Nullable(PROP), "cost": Number(min=0)},
+    what="a transition {src, dst, from, to, cost}",
+    check=lambda v, p, d: _check_edit(v, p, d, same_ok=v["src"] != v["dst"]),
+)
 
 
 def _check_wfse(w, path, doc):
@@ -146,18 +207,34 @@ def _check_wfse(w, path, doc):
         known(t["dst"], ("transitions", i, "dst"))
 
 
-WFSE = Map(required={"states": ListOf(STATE, what="a list of state names", min_len=1), "initial": STATE,
-                     "final": ListOf(STATE, what="a list of state names", min_len=1),
-                     "transitions": ListOf(TRANSITION, what="a list of transitions")},
-           what="a WFSE {states, initial, final, transitions}", check=_check_wfse)
-RELAXATIONS = Nullable(OneOf(ListOf(RULE, what="a list of rules"),
-                             Map(required={"wfse": WFSE}, what="{wfse: {...}}"),
-                             what="a list of rules or {wfse: {...}}"))
-TOP = Map(required={"environment": ENVIRONMENT, "formula": FORMULA},
-          optional={"name": Str(what="a name"), "relaxations": (RELAXATIONS, None),
-                    "lambda": (Number(min=0), 1.0), "gamma": (Nullable(Number(min=0)), None),
-                    "heuristic": (Nullable(Enum(*HEURISTICS)), None)},
-          what="a mapping with keys environment, formula, ...")
+WFSE = Map(
+    required={
+        "states": ListOf(STATE, what="a list of state names", min_len=1),
+        "initial": STATE,
+        "final": ListOf(STATE, what="a list of state names", min_len=1),
+        "transitions": ListOf(TRANSITION, what="a list of transitions"),
+    },
+    what="a WFSE {states, initial, final, transitions}",
+    check=_check_wfse,
+)
+RELAXATIONS = Nullable(
+    OneOf(
+        ListOf(RULE, what="a list of rules"),
+        Map(required={"wfse": WFSE}, what="{wfse: {...}}"),
+        what="a list of rules or {wfse: {...}}",
+    )
+)
+TOP = Map(
+    required={"environment": ENVIRONMENT, "formula": FORMULA},
+    optional={
+        "name": Str(what="a name"),
+        "relaxations": (RELAXATIONS, None),
+        "lambda": (Number(min=0), 1.0),
+        "gamma": (Nullable(Number(min=0)), None),
+        "heuristic": (Nullable(Enum(*HEURISTICS)), None),
+    },
+    what="a mapping with keys environment, formula, ...",
+)
 
 # ---------------------------------------------------------------------------
 # the problem
@@ -283,13 +360,17 @@ def load_problem(path: str | Path) -> Problem:
         raise doc.locate(err) from None
 
 
-def with_overrides(problem: Problem, *, lam: float | None = None, gamma: float | None = None,
-                   heuristic: str | None = None) -> Problem:
+def with_overrides(
+    problem: Problem, *, lam: float | None = None, gamma: float | None = None, heuristic: str | None = None
+) -> Problem:
     """A copy of ``problem`` with command-line values replacing the file's
     (None keeps the file's value).  Raises :class:`ProblemError` for bad values."""
     changes = {}
-    for name, value, check in (("lambda", lam, Number(min=0)), ("gamma", gamma, Number(min=0)),
-                               ("heuristic", heuristic, Enum(*HEURISTICS))):
+    for name, value, check in (
+        ("lambda", lam, Number(min=0)),
+        ("gamma", gamma, Number(min=0)),
+        ("heuristic", heuristic, Enum(*HEURISTICS)),
+    ):
         if value is not None:
             try:
                 check(value, (name,), LocatedYAML(None, ""))
@@ -325,10 +406,19 @@ def _build(doc: LocatedYAML, path: Path) -> Problem:
     else:
         atoms = _formula_atoms(formula)
     problem = Problem(
-        path=path, base_dir=base_dir, name=top.get("name") or path.stem, environment=env, formula=formula,
-        hoa_path=hoa_path, relaxations=top["relaxations"], lam=float(top["lambda"]),
-        gamma=None if top["gamma"] is None else float(top["gamma"]), heuristic=top["heuristic"],
-        files=files, formula_atoms=atoms, source=doc,
+        path=path,
+        base_dir=base_dir,
+        name=top.get("name") or path.stem,
+        environment=env,
+        formula=formula,
+        hoa_path=hoa_path,
+        relaxations=top["relaxations"],
+        lam=float(top["lambda"]),
+        gamma=None if top["gamma"] is None else float(top["gamma"]),
+        heuristic=top["heuristic"],
+        files=files,
+        formula_atoms=atoms,
+        source=doc,
     )
     problem.warnings = _warnings(problem, doc)
     return problem
@@ -429,8 +519,10 @@ def _warnings(problem: Problem, doc: LocatedYAML) -> list[str]:
     if isinstance(relax, list):
         edits = [(r["from"], r["to"], ("relaxations", i)) for i, r in enumerate(relax)]
     elif isinstance(relax, dict):
-        edits = [(t["from"], t["to"], ("relaxations", "wfse", "transitions", i))
-                 for i, t in enumerate(relax["wfse"]["transitions"])]
+        edits = [
+            (t["from"], t["to"], ("relaxations", "wfse", "transitions", i))
+            for i, t in enumerate(relax["wfse"]["transitions"])
+        ]
     spec_side = {a for a, _, _ in edits if a is not None}
     robot_side = {b for _, b, _ in edits if b is not None}
     atoms = problem.formula_atoms
@@ -453,12 +545,18 @@ def _warnings(problem: Problem, doc: LocatedYAML) -> list[str]:
             warn(where + ("to",), f"proposition {b!r} is not a label of the environment (the rule never applies)")
         if where[0] == "relaxations" and len(where) == 2:
             if (a, b) in seen:
-                warn(where, f"a rule from {show(a)} to {show(b)} is already given as {format_path(seen[(a, b)])}"
-                            " (the cheaper one is used)")
+                warn(
+                    where,
+                    f"a rule from {show(a)} to {show(b)} is already given as {format_path(seen[(a, b)])}"
+                    " (the cheaper one is used)",
+                )
             seen.setdefault((a, b), where)
     for prop in atoms or ():
         if prop not in labelled and prop not in spec_side:
-            warn(("formula",), f"proposition {prop!r} is not a label of the environment and no relaxation "
-                               f"rewrites it (it never holds)")
+            warn(
+                ("formula",),
+                f"proposition {prop!r} is not a label of the environment and no relaxation "
+                f"rewrites it (it never holds)",
+            )
     out.sort(key=lambda x: x[0])
     return [text for _, text in out]

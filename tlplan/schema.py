@@ -14,9 +14,10 @@ from __future__ import annotations
 import difflib
 import math
 import re
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Callable
+from typing import Any
 
 import yaml
 from yaml.nodes import MappingNode, ScalarNode, SequenceNode
@@ -24,9 +25,27 @@ from yaml.nodes import MappingNode, ScalarNode, SequenceNode
 from tlplan.errors import ProblemError
 
 __all__ = [
-    "LocatedYAML", "parse_yaml", "load_yaml", "format_path", "fail", "show",
-    "Validator", "Any_", "Number", "Int", "Bool", "Str", "Enum", "Nullable",
-    "ListOf", "Tuple", "Map", "DictOf", "OneOf", "OneOrList", "Variant",
+    "LocatedYAML",
+    "parse_yaml",
+    "load_yaml",
+    "format_path",
+    "fail",
+    "show",
+    "Validator",
+    "Any_",
+    "Number",
+    "Int",
+    "Bool",
+    "Str",
+    "Enum",
+    "Nullable",
+    "ListOf",
+    "Tuple",
+    "Map",
+    "DictOf",
+    "OneOf",
+    "OneOrList",
+    "Variant",
 ]
 
 # ---------------------------------------------------------------------------
@@ -123,7 +142,7 @@ class LocatedYAML:
         text = show(value)
         word = self.raw.get(tuple(path))
         if word is not None:
-            text += f" (YAML reads the bare word {word} as {text}; quote it: \"{word}\")"
+            text += f' (YAML reads the bare word {word} as {text}; quote it: "{word}")'
         return text
 
 
@@ -156,8 +175,11 @@ def _yaml_problem(exc) -> str:
     problem = exc.problem or str(exc)
     if exc.context:
         context = exc.context
-        if exc.context_mark is not None and exc.problem_mark is not None \
-                and exc.context_mark.line != exc.problem_mark.line:
+        if (
+            exc.context_mark is not None
+            and exc.problem_mark is not None
+            and exc.context_mark.line != exc.problem_mark.line
+        ):
             context += f" that starts on line {exc.context_mark.line + 1}"
         problem += f" ({context})"
     return problem
@@ -189,13 +211,22 @@ def parse_yaml(text: str, file: str = "<string>") -> LocatedYAML:
             try:
                 value = loader.construct_object(node, deep=True)
             except yaml.YAMLError as exc:
-                bad(f"malformed YAML: {_yaml_problem(exc) if isinstance(exc, yaml.MarkedYAMLError) else exc}", _mark_line(exc) or line)
+                bad(
+                    f"malformed YAML: {_yaml_problem(exc) if isinstance(exc, yaml.MarkedYAMLError) else exc}",
+                    _mark_line(exc) or line,
+                )
             except (ValueError, TypeError, ArithmeticError):
-                bad(f"malformed YAML: cannot read {show(node.value)} as {node.tag.replace('tag:yaml.org,2002:', '!!')}", line)
+                bad(
+                    f"malformed YAML: cannot read {show(node.value)} as {node.tag.replace('tag:yaml.org,2002:', '!!')}",
+                    line,
+                )
             if not node.style and isinstance(value, str) and _FLOAT_RE.fullmatch(value):
                 value = float(value.replace("_", ""))
-            if not node.style and (value is None or isinstance(value, bool)) \
-                    and node.value.lower() not in _CANONICAL_WORDS:
+            if (
+                not node.style
+                and (value is None or isinstance(value, bool))
+                and node.value.lower() not in _CANONICAL_WORDS
+            ):
                 out.raw[path] = node.value
             return value
         if id(node) in active:
@@ -217,9 +248,11 @@ def parse_yaml(text: str, file: str = "<string>") -> LocatedYAML:
                 if key_node.tag == "tag:yaml.org,2002:merge":
                     continue
                 if not isinstance(key_node, ScalarNode):
-                    bad(f"{format_path(path) + ': ' if path else ''}a key must be a plain name, "
+                    bad(
+                        f"{format_path(path) + ': ' if path else ''}a key must be a plain name, "
                         f"not a {'list' if isinstance(key_node, SequenceNode) else 'mapping'}",
-                        key_node.start_mark.line + 1)
+                        key_node.start_mark.line + 1,
+                    )
                 key = key_node.value
                 kline = key_node.start_mark.line + 1
                 if key in seen:
@@ -229,7 +262,10 @@ def parse_yaml(text: str, file: str = "<string>") -> LocatedYAML:
             try:
                 loader.flatten_mapping(node)  # YAML merge keys (<<: *anchor)
             except yaml.YAMLError as exc:
-                bad(f"malformed YAML: {_yaml_problem(exc) if isinstance(exc, yaml.MarkedYAMLError) else exc}", _mark_line(exc) or line)
+                bad(
+                    f"malformed YAML: {_yaml_problem(exc) if isinstance(exc, yaml.MarkedYAMLError) else exc}",
+                    _mark_line(exc) or line,
+                )
             result = {}
             for key_node, value_node in node.value:
                 if not isinstance(key_node, ScalarNode):
@@ -351,8 +387,12 @@ class Number(Validator):
         return _is_number(x)
 
     def __call__(self, x, path, doc):
-        if not _is_number(x) or not (math.isfinite(x) if isinstance(x, float) else abs(x) <= _MAX_FLOAT) \
-                or (self.min is not None and x < self.min) or (self.max is not None and x > self.max):
+        if (
+            not _is_number(x)
+            or not (math.isfinite(x) if isinstance(x, float) else abs(x) <= _MAX_FLOAT)
+            or (self.min is not None and x < self.min)
+            or (self.max is not None and x > self.max)
+        ):
             self.expected(x, path, doc)
         return x
 
@@ -394,8 +434,11 @@ class Str(Validator):
         return isinstance(x, str)
 
     def __call__(self, x, path, doc):
-        if not isinstance(x, str) or (not x and not self.empty_ok) \
-                or (self.pattern is not None and not self.pattern.fullmatch(x)):
+        if (
+            not isinstance(x, str)
+            or (not x and not self.empty_ok)
+            or (self.pattern is not None and not self.pattern.fullmatch(x))
+        ):
             self.expected(x, path, doc)
         return x
 
@@ -446,8 +489,11 @@ class ListOf(Validator):
         if self.check is not None:
             self.check(x, path, doc)
         if len(x) < self.min_len:
-            fail(f"expected {self.what} with at least {self.min_len} item{'s' if self.min_len > 1 else ''}, "
-                 f"got {doc.show(x, path)}", path)
+            fail(
+                f"expected {self.what} with at least {self.min_len} item{'s' if self.min_len > 1 else ''}, "
+                f"got {doc.show(x, path)}",
+                path,
+            )
         return [self.item(v, path + (i,), doc) for i, v in enumerate(x)]
 
 
@@ -481,8 +527,15 @@ class Map(Validator):
     must be present; ``at_most_one`` groups of which at most one.
     """
 
-    def __init__(self, required=None, optional=None, what="a mapping",
-                 exactly_one=(), at_most_one=(), check: Callable | None = None):
+    def __init__(
+        self,
+        required=None,
+        optional=None,
+        what="a mapping",
+        exactly_one=(),
+        at_most_one=(),
+        check: Callable | None = None,
+    ):
         self.required = dict(required or {})
         self.optional = dict(optional or {})
         self.what, self.exactly_one, self.at_most_one, self.check = what, exactly_one, at_most_one, check
@@ -498,8 +551,11 @@ class Map(Validator):
         for key in x:
             if key not in known:
                 hint = _closest(key, known)
-                fail(f"unknown key {key!r} ({hint}expected one of: {', '.join(known)})",
-                     path, line=doc.lines.get(path + (key,)))
+                fail(
+                    f"unknown key {key!r} ({hint}expected one of: {', '.join(known)})",
+                    path,
+                    line=doc.lines.get(path + (key,)),
+                )
 
     def __call__(self, x, path, doc):
         if not isinstance(x, dict):
@@ -510,13 +566,19 @@ class Map(Validator):
             if not present:
                 fail(f"expected exactly one of the keys {', '.join(group)}, got none", path)
             if len(present) > 1:
-                fail(f"expected exactly one of the keys {', '.join(group)}, got both {present[0]} and {present[1]}",
-                     path, line=doc.lines.get(path + (present[1],)))
+                fail(
+                    f"expected exactly one of the keys {', '.join(group)}, got both {present[0]} and {present[1]}",
+                    path,
+                    line=doc.lines.get(path + (present[1],)),
+                )
         for group in self.at_most_one:
             present = [k for k in group if k in x]
             if len(present) > 1:
-                fail(f"the keys {present[0]} and {present[1]} cannot be used together",
-                     path, line=doc.lines.get(path + (present[1],)))
+                fail(
+                    f"the keys {present[0]} and {present[1]} cannot be used together",
+                    path,
+                    line=doc.lines.get(path + (present[1],)),
+                )
         for key in self.required:
             if key not in x:
                 fail(f"missing required key {key!r}", path)
@@ -622,5 +684,8 @@ class Variant(Validator):
         names = ", ".join(self.schemas)
         if not present:
             fail(f"expected exactly one of the keys {names}, got none", path)
-        fail(f"expected exactly one of the keys {names}, got both {present[0]} and {present[1]}",
-             path, line=doc.lines.get(path + (present[1],)))
+        fail(
+            f"expected exactly one of the keys {names}, got both {present[0]} and {present[1]}",
+            path,
+            line=doc.lines.get(path + (present[1],)),
+        )

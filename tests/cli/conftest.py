@@ -23,7 +23,11 @@ def tlplan(cache_dir):
     def run(*args, timeout: float = 300, input: str | None = None) -> Completed:
         proc = subprocess.run(
             [sys.executable, "-m", "tlplan.cli", *map(str, args)],
-            capture_output=True, text=True, timeout=timeout, input=input, cwd=ROOT,
+            capture_output=True,
+            text=True,
+            timeout=timeout,
+            input=input,
+            cwd=ROOT,
             env=dict(os.environ, XDG_CACHE_HOME=str(cache_dir)),
         )
         return Completed(proc.returncode, proc.stdout, proc.stderr)

@@ -15,8 +15,16 @@ def test_json_dfa_of_example_1(tlplan):
 
 
 def test_relaxed_automaton_lists_rules(tlplan):
-    run = tlplan("automaton", "F bread_s & F ice_cream_s", "--relax", "bread_s->bread_bakery:5",
-                 "--relax", "ice_cream_s->~:12", "--format", "json")
+    run = tlplan(
+        "automaton",
+        "F bread_s & F ice_cream_s",
+        "--relax",
+        "bread_s->bread_bakery:5",
+        "--relax",
+        "ice_cream_s->~:12",
+        "--format",
+        "json",
+    )
     assert run.code == 0, run.stderr
     rules = {t.get("rule") for t in json.loads(run.stdout)["transitions"]}
     assert {"bread_s->bread_bakery", "ice_cream_s->~"} <= rules

@@ -5,8 +5,22 @@ from __future__ import annotations
 
 def test_bench_writes_a_report_with_targets(tlplan, tmp_path):
     report = tmp_path / "bench.md"
-    run = tlplan("bench", "--nodes", "3000", "--workload", "phi1-relax", "--no-city", "--no-sweep",
-                 "--time-limit", "60", "--workdir", tmp_path / "work", "--output", report, timeout=600)
+    run = tlplan(
+        "bench",
+        "--nodes",
+        "3000",
+        "--workload",
+        "phi1-relax",
+        "--no-city",
+        "--no-sweep",
+        "--time-limit",
+        "60",
+        "--workdir",
+        tmp_path / "work",
+        "--output",
+        report,
+        timeout=600,
+    )
     assert run.code == 0, run.stderr
     text = report.read_text()
     assert "## Targets" in text and "## synthetic" in text

@@ -24,9 +24,24 @@ def test_sigint_exits_130_without_partial_output(tmp_path):
     out = tmp_path / "plan.json"
     env = dict(os.environ, XDG_CACHE_HOME=str(tmp_path / "cache"))
     proc = subprocess.Popen(
-        [sys.executable, "-m", "tlplan.cli", "solve", str(problem), "--engine", "reference",
-         "--heuristic", "zero", "-o", str(out)],
-        cwd=ROOT, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+        [
+            sys.executable,
+            "-m",
+            "tlplan.cli",
+            "solve",
+            str(problem),
+            "--engine",
+            "reference",
+            "--heuristic",
+            "zero",
+            "-o",
+            str(out),
+        ],
+        cwd=ROOT,
+        env=env,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
     )
     time.sleep(4)
     assert proc.poll() is None, "the search finished before it could be interrupted"

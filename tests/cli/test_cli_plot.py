@@ -35,8 +35,7 @@ def test_solve_geojson_on_a_road_map(tlplan, tmp_path):
     assert run.code == 0, run.stderr
     collection = json.loads(out.read_text())
     line = next(f for f in collection["features"] if f["properties"]["kind"] == "trajectory")
-    assert [[lat, lon] for lon, lat in line["geometry"]["coordinates"]] == [
-        e["pos"] for e in run.json()["trajectory"]]
+    assert [[lat, lon] for lon, lat in line["geometry"]["coordinates"]] == [e["pos"] for e in run.json()["trajectory"]]
 
 
 def test_solve_geojson_refuses_a_grid_before_searching(tlplan, tmp_path: Path):

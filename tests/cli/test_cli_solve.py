@@ -37,7 +37,10 @@ def test_supermarket_solves_optimally_and_verifies(tlplan, tmp_path):
     assert doc["status"] == "optimal"
     assert doc["trajectory"][0] == {"node": [0, 0], "pos": [0, 0]}
     assert {r["rule"] for r in doc["relaxations"]} <= {
-        "bread_s->bread_bakery", "ice_cream_s->ice_cream_shop", "ice_cream_s->~"}
+        "bread_s->bread_bakery",
+        "ice_cream_s->ice_cream_shop",
+        "ice_cream_s->~",
+    }
     assert "bread_s" in {p for letter in doc["spec_word"] for p in letter}
     assert doc["cost"]["total"] == doc["cost"]["travel"] + doc["lambda"] * doc["cost"]["penalty"]
     assert tlplan("verify", PROBLEMS / "supermarket.yaml", out).code == 0
@@ -46,8 +49,14 @@ def test_supermarket_solves_optimally_and_verifies(tlplan, tmp_path):
 def test_every_engine_and_heuristic_agree_on_a_small_problem(tlplan, tmp_path):
     problem = write(tmp_path / "tiny.yaml", GRID_PROBLEM)
     costs = {}
-    for engine, heuristic in [("kernel", "admissible"), ("kernel", "zero"), ("reference", "zero"),
-                              ("explicit", "zero"), ("kernel", "paper"), ("reference", "paper")]:
+    for engine, heuristic in [
+        ("kernel", "admissible"),
+        ("kernel", "zero"),
+        ("reference", "zero"),
+        ("explicit", "zero"),
+        ("kernel", "paper"),
+        ("reference", "paper"),
+    ]:
         run = tlplan("solve", problem, "--engine", engine, "--heuristic", heuristic, "-q")
         assert run.code == 0, run.stderr
         doc = run.json()

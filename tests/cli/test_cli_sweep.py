@@ -18,8 +18,9 @@ formula: "F a & F b"
 
 def test_sweep_gamma_prints_json_rows_and_writes_csv_and_plot(tlplan, tmp_path):
     csv_file, png = tmp_path / "sweep.csv", tmp_path / "sweep.png"
-    run = tlplan("sweep-gamma", PROBLEMS / "grid20-relax.yaml", "--gammas", "0,5:15:5",
-                 "--csv", csv_file, "--plot", png)
+    run = tlplan(
+        "sweep-gamma", PROBLEMS / "grid20-relax.yaml", "--gammas", "0,5:15:5", "--csv", csv_file, "--plot", png
+    )
     assert run.code == 0, run.stderr
     rows = run.json()
     assert [r["gamma"] for r in rows] == [None, 0, 5, 10, 15]
@@ -48,7 +49,11 @@ def test_study_env_size_and_random_labels(tlplan, tmp_path):
     run = tlplan("study", "env-size", problem, "--sizes", "4,6", "--plot", tmp_path / "size.png", "-q")
     assert run.code == 0, run.stderr
     assert [(r["states"], r["heuristic"]) for r in run.json()] == [
-        (16, "zero"), (16, "paper"), (36, "zero"), (36, "paper")]
+        (16, "zero"),
+        (16, "paper"),
+        (36, "zero"),
+        (36, "paper"),
+    ]
     assert (tmp_path / "size.png").stat().st_size > 0
     run = tlplan("study", "random-labels", problem, "--seeds", "1:3:1", "-q")
     assert run.code == 0, run.stderr

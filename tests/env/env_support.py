@@ -22,11 +22,7 @@ def osm_file(name: str) -> Path:
 
 def arc_set(ts: TransitionSystem) -> set[tuple]:
     """``(tail key, head key, rounded length)`` of every arc, for comparing graphs."""
-    return {
-        (ts.keys[i], ts.keys[j], round(float(w), 6))
-        for i in range(ts.n_nodes)
-        for j, w in zip(*ts.neighbours(i))
-    }
+    return {(ts.keys[i], ts.keys[j], round(float(w), 6)) for i in range(ts.n_nodes) for j, w in zip(*ts.neighbours(i))}
 
 
 def count_calls(monkeypatch: pytest.MonkeyPatch, module: object, name: str) -> list:

@@ -24,8 +24,12 @@ def test_key_depends_on_content_and_options(tmp_path):
     cache = GraphCache(tmp_path)
     (tmp_path / "a").write_text("one")
     (tmp_path / "b").write_text("one")
-    assert cache.key("osm", [tmp_path / "a"], network_type="drive") == cache.key("osm", [tmp_path / "b"], network_type="drive")
-    assert cache.key("osm", [tmp_path / "a"], network_type="drive") != cache.key("osm", [tmp_path / "a"], network_type="walk")
+    assert cache.key("osm", [tmp_path / "a"], network_type="drive") == cache.key(
+        "osm", [tmp_path / "b"], network_type="drive"
+    )
+    assert cache.key("osm", [tmp_path / "a"], network_type="drive") != cache.key(
+        "osm", [tmp_path / "a"], network_type="walk"
+    )
     (tmp_path / "b").write_text("two")
     assert cache.key("osm", [tmp_path / "a"]) != cache.key("osm", [tmp_path / "b"])
 
@@ -52,7 +56,9 @@ def test_corrupt_entry_is_rebuilt(tmp_path, ts):
 
 def test_inconsistent_entry_is_rebuilt(tmp_path, ts):
     cache = GraphCache(tmp_path)
-    cache.store("k", {"indptr": np.array([0, 5]), "indices": np.array([1]), "weights": np.array([1.0]), "keys": np.array([1])})
+    cache.store(
+        "k", {"indptr": np.array([0, 5]), "indices": np.array([1]), "weights": np.array([1.0]), "keys": np.array([1])}
+    )
     builds = []
     cache.transition_system("k", lambda: builds.append(1) or ts)
     assert builds == [1]

@@ -41,7 +41,11 @@ def test_osmnx_graphml_round_trip(tmp_path):
     assert ts.meta["crs"] == "EPSG:4326" and set(ts.keys) == set(graph.nodes)
     node = next(iter(graph.nodes))
     assert ts.pos[ts.index_of(node)].tolist() == [graph.nodes[node]["y"], graph.nodes[node]["x"]]
-    spec = {"graphml": {"file": "wo.graphml"}, "start": {"point": [37.81, -122.29]}, "labels": {"s": [{"tags": {"highway": "traffic_signals"}}]}}
+    spec = {
+        "graphml": {"file": "wo.graphml"},
+        "start": {"point": [37.81, -122.29]},
+        "labels": {"s": [{"tags": {"highway": "traffic_signals"}}]},
+    }
     assert len(load_environment(spec, tmp_path, tmp_path).labels["s"]) > 0
 
 

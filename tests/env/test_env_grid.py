@@ -58,7 +58,11 @@ def test_labels_and_start_resolve_to_cells(tmp_path):
 @pytest.mark.parametrize(
     ("extra", "path", "message"),
     [
-        ({"labels": {"bread_s": [[25, 3]]}}, ("environment", "labels", "bread_s", 0), "cell [25, 3] is outside the 20x20 grid"),
+        (
+            {"labels": {"bread_s": [[25, 3]]}},
+            ("environment", "labels", "bread_s", 0),
+            "cell [25, 3] is outside the 20x20 grid",
+        ),
         ({"labels": {"a": [[0, 1], [3, 4]]}}, ("environment", "labels", "a", 1), "cell [3, 4] is an obstacle"),
         ({"start": [3, 4]}, ("environment", "start"), "obstacle"),
         ({"start": [0, -1]}, ("environment", "start"), "outside"),

@@ -18,7 +18,9 @@ def test_random_labels_are_deterministic_and_on_free_nodes(tmp_path):
     spec = GRID | {"labels": {"a": [[5, 5]]}, "random_labels": {"seed": 7, "counts": {"a": 1, "b": [1, 4], "c": 3}}}
     first = load_environment(spec, tmp_path, tmp_path)
     second = load_environment(spec, tmp_path, tmp_path)
-    other = load_environment(spec | {"random_labels": {"seed": 8, "counts": {"a": 1, "b": [1, 4], "c": 3}}}, tmp_path, tmp_path)
+    other = load_environment(
+        spec | {"random_labels": {"seed": 8, "counts": {"a": 1, "b": [1, 4], "c": 3}}}, tmp_path, tmp_path
+    )
     assert {p: v.tolist() for p, v in first.labels.items()} == {p: v.tolist() for p, v in second.labels.items()}
     assert {p: v.tolist() for p, v in first.labels.items()} != {p: v.tolist() for p, v in other.labels.items()}
     assert len(first.labels["a"]) == 2 and 1 <= len(first.labels["b"]) <= 4 and len(first.labels["c"]) == 3
@@ -28,7 +30,11 @@ def test_random_labels_are_deterministic_and_on_free_nodes(tmp_path):
 
 
 def test_random_labels_may_use_the_start(tmp_path):
-    spec = {"grid": {"size": [1, 2]}, "start": [0, 0], "random_labels": {"seed": 1, "counts": {"a": 2}, "exclude_start": False}}
+    spec = {
+        "grid": {"size": [1, 2]},
+        "start": [0, 0],
+        "random_labels": {"seed": 1, "counts": {"a": 2}, "exclude_start": False},
+    }
     assert load_environment(spec, tmp_path, tmp_path).labels["a"].tolist() == [0, 1]
 
 
@@ -50,7 +56,12 @@ def test_bad_random_labels(tmp_path, random, path):
 def test_tags_points_and_ids_mix(tmp_path):
     ts = read_osm(osm_file("aguascalientes.osm.pbf"))
     node = ts.keys[17]
-    spec = aguascalientes(labels={"school": {"tags": {"amenity": ["school", "college"]}}, "shop": [node, {"point": ts.pos[3].tolist()}, {"tags": {"shop": True}}]})
+    spec = aguascalientes(
+        labels={
+            "school": {"tags": {"amenity": ["school", "college"]}},
+            "shop": [node, {"point": ts.pos[3].tolist()}, {"tags": {"shop": True}}],
+        }
+    )
     env = load_environment(spec, tmp_path, tmp_path)
     assert 5 < len(env.labels["school"]) <= 17  # 14 + 2 + 1 features, some snap to the same node
     assert {17, 3} <= set(env.labels["shop"].tolist()) and len(env.labels["shop"]) > 2
@@ -101,7 +112,14 @@ def test_liechtenstein_city_labels(tmp_path, liechtenstein):
     spec = {
         "osm": {"file": str(osm_file("liechtenstein.osm.pbf"))},
         "start": {"point": [47.141, 9.521]},
-        "labels": {name: {"tags": tags} for name, tags in {"fuel": {"amenity": "fuel"}, "bakery": {"shop": "bakery"}, "books": {"shop": "books"}}.items()},
+        "labels": {
+            name: {"tags": tags}
+            for name, tags in {
+                "fuel": {"amenity": "fuel"},
+                "bakery": {"shop": "bakery"},
+                "books": {"shop": "books"},
+            }.items()
+        },
     }
     env = load_environment(spec, tmp_path, tmp_path)
     assert 10 <= len(env.labels["fuel"]) <= 14 and len(env.labels["bakery"]) == 8 and len(env.labels["books"]) == 3

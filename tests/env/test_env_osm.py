@@ -107,7 +107,9 @@ def test_missing_file_and_bad_options(tmp_path):
 
 def test_cache_hit_skips_the_reader(tmp_path, monkeypatch):
     calls = count_calls(monkeypatch, osm, "read_osm")
-    shutil.copy(osm_file("west-oakland.osm.bz2"), tmp_path / "wo.osm.bz2")  # a temporary copy, to test keying by content
+    shutil.copy(
+        osm_file("west-oakland.osm.bz2"), tmp_path / "wo.osm.bz2"
+    )  # a temporary copy, to test keying by content
     spec = {"osm": {"file": str(osm_file("west-oakland.osm.bz2"))}, "start": {"point": [37.81, -122.29]}}
     first = load_environment(spec, tmp_path, tmp_path / "cache")
     copy = load_environment(spec | {"osm": {"file": "wo.osm.bz2"}}, tmp_path, tmp_path / "cache")
@@ -121,12 +123,17 @@ def test_offline_place_fails_fast_with_a_clear_message(tmp_path, monkeypatch):
     seen = {}
 
     def offline(place, **kwargs):
-        seen.update(timeout=osmnx.settings.requests_timeout, folder=osmnx.settings.cache_folder, cache=osmnx.settings.use_cache)
+        seen.update(
+            timeout=osmnx.settings.requests_timeout, folder=osmnx.settings.cache_folder, cache=osmnx.settings.use_cache
+        )
         raise requests.ConnectionError("no route to host")
 
     monkeypatch.setattr(osmnx, "graph_from_place", offline)
     before = osmnx.settings.requests_timeout
-    with pytest.raises(EnvironmentLoadError, match=r"could not reach OpenStreetMap to download 'Vaduz, Liechtenstein' \(offline\?\); use `file:`"):
+    with pytest.raises(
+        EnvironmentLoadError,
+        match=r"could not reach OpenStreetMap to download 'Vaduz, Liechtenstein' \(offline\?\); use `file:`",
+    ):
         load_environment({"osm": {"place": "Vaduz, Liechtenstein"}, "start": 1}, tmp_path, tmp_path / "cache")
     assert seen == {"timeout": osm.REQUEST_TIMEOUT, "folder": str(tmp_path / "cache" / "osmnx"), "cache": True}
     assert osmnx.settings.requests_timeout == before
@@ -136,7 +143,15 @@ def test_place_graph_keeps_its_strong_core(tmp_path, monkeypatch):
     graph = nx.MultiDiGraph(crs="epsg:4326")
     for node, (lat, lon) in {1: (47.0, 9.5), 2: (47.001, 9.5), 3: (47.002, 9.5), 4: (47.003, 9.5)}.items():
         graph.add_node(node, y=lat, x=lon)
-    graph.add_edges_from([(1, 2, {"length": 111.0}), (2, 1, {"length": 111.0}), (2, 3, {"length": 5.0}), (3, 2, {"length": 5.0}), (3, 4, {"length": 1.0})])
+    graph.add_edges_from(
+        [
+            (1, 2, {"length": 111.0}),
+            (2, 1, {"length": 111.0}),
+            (2, 3, {"length": 5.0}),
+            (3, 2, {"length": 5.0}),
+            (3, 4, {"length": 1.0}),
+        ]
+    )
     monkeypatch.setattr(osmnx, "graph_from_place", lambda place, **kw: graph)
     ts = load_environment({"osm": {"place": "Somewhere"}, "start": {"point": [47.0, 9.5]}}, tmp_path, tmp_path)
     assert ts.kind == "osm" and ts.keys == [1, 2, 3] and ts.keys[ts.start] == 1

@@ -1,4 +1,3 @@
-
 import numpy as np
 import pytest
 from scipy.sparse import csr_matrix
@@ -13,7 +12,9 @@ def strongly_connected(ts) -> bool:
     return connected_components(adjacency, directed=True, connection="strong")[0] == 1
 
 
-@pytest.mark.parametrize(("n", "m"), [(2, 2), (3, 4), (10, 19), (10, 24), (10, 26), (1000, 2993), (5000, 15000), (5001, 19000)])
+@pytest.mark.parametrize(
+    ("n", "m"), [(2, 2), (3, 4), (10, 19), (10, 24), (10, 26), (1000, 2993), (5000, 15000), (5001, 19000)]
+)
 def test_exact_counts_and_strong_connectivity(n, m):
     ts = road_network(n, m, seed=1)
     assert (ts.n_nodes, ts.n_arcs) == (n, m)

@@ -21,15 +21,18 @@ _atom = st.sampled_from(AP).map(Atom)
 _literal = _atom | _atom.map(lambda a: Unary("!", a)) | st.booleans().map(Const)
 boolean_formulas = st.recursive(
     _literal,
-    lambda sub: st.builds(Binary, st.sampled_from(["&", "|", "->", "<->"]), sub, sub)
-    | sub.map(lambda f: Unary("!", f)),
+    lambda sub: (
+        st.builds(Binary, st.sampled_from(["&", "|", "->", "<->"]), sub, sub) | sub.map(lambda f: Unary("!", f))
+    ),
     max_leaves=3,
 )
 cosafe_formulas = st.recursive(
     boolean_formulas,
-    lambda sub: st.builds(Binary, st.sampled_from(["&", "|", "U", "M"]), sub, sub)
-    | st.builds(Unary, st.sampled_from(["X", "F"]), sub)
-    | st.builds(lambda b, f: Binary("->", b, f), boolean_formulas, sub),
+    lambda sub: (
+        st.builds(Binary, st.sampled_from(["&", "|", "U", "M"]), sub, sub)
+        | st.builds(Unary, st.sampled_from(["X", "F"]), sub)
+        | st.builds(lambda b, f: Binary("->", b, f), boolean_formulas, sub)
+    ),
     max_leaves=7,
 )
 words = st.lists(st.frozensets(st.sampled_from(AP)), min_size=1, max_size=6)
@@ -69,8 +72,7 @@ def holds(f: Formula, word: list, i: int = 0) -> bool:
     if f.op == "R":
         return not any(not right(j) and all(not left(k) for k in range(i, j)) for j in range(i, n))
     # W: a U b, or a holds to the end
-    return any(right(j) and all(left(k) for k in range(i, j)) for j in range(i, n)) or all(
-        left(j) for j in range(i, n))
+    return any(right(j) and all(left(k) for k in range(i, j)) for j in range(i, n)) or all(left(j) for j in range(i, n))
 
 
 def some_prefix_holds(f: Formula, word: list) -> bool:

@@ -10,26 +10,29 @@ from tlplan.errors import FormulaSyntaxError, NotCoSafeError
 from tlplan.logic.formula import Atom, Binary, Const, Unary, atoms, check_cosafe, parse, to_nnf, to_text
 
 
-@pytest.mark.parametrize("text, expected", [
-    # unary operators bind tightest
-    ("F a & b", "(F a) & b"),
-    ("!a U b", "(!a) U b"),
-    ("X a U b", "(X a) U b"),
-    # U R W M bind tighter than &, and are right-associative
-    ("a U b & c", "(a U b) & c"),
-    ("a U b U c", "a U (b U c)"),
-    ("a R b M c W d", "a R (b M (c W d))"),
-    # & tighter than |, | tighter than -> and <->, which are right-associative
-    ("a | b & c", "a | (b & c)"),
-    ("a -> b | c", "a -> (b | c)"),
-    ("a -> b -> c", "a -> (b -> c)"),
-    ("a <-> b -> c", "a <-> (b -> c)"),
-    ("a & b & c", "(a & b) & c"),
-    # alternative spellings
-    ("<> a && [] b || c", "((F a) & (G b)) | c"),
-    ("GFa", "G (F a)"),
-    ("1 & 0 | true & false", "(true & false) | (true & false)"),
-])
+@pytest.mark.parametrize(
+    "text, expected",
+    [
+        # unary operators bind tightest
+        ("F a & b", "(F a) & b"),
+        ("!a U b", "(!a) U b"),
+        ("X a U b", "(X a) U b"),
+        # U R W M bind tighter than &, and are right-associative
+        ("a U b & c", "(a U b) & c"),
+        ("a U b U c", "a U (b U c)"),
+        ("a R b M c W d", "a R (b M (c W d))"),
+        # & tighter than |, | tighter than -> and <->, which are right-associative
+        ("a | b & c", "a | (b & c)"),
+        ("a -> b | c", "a -> (b | c)"),
+        ("a -> b -> c", "a -> (b -> c)"),
+        ("a <-> b -> c", "a <-> (b -> c)"),
+        ("a & b & c", "(a & b) & c"),
+        # alternative spellings
+        ("<> a && [] b || c", "((F a) & (G b)) | c"),
+        ("GFa", "G (F a)"),
+        ("1 & 0 | true & false", "(true & false) | (true & false)"),
+    ],
+)
 def test_precedence(text, expected):
     assert parse(text) == parse(expected)
 
@@ -53,18 +56,21 @@ def test_atoms():
     assert atoms(parse("F (lunch & F groceries) | X lunch")) == ("groceries", "lunch")
 
 
-@pytest.mark.parametrize("text, column, words", [
-    ("a &", 3, "missing operand"),
-    ("& a", 0, "missing operand"),
-    ("(a | b", 0, "unbalanced '('"),
-    ("a | b)", 5, "unbalanced ')'"),
-    ("a $ b", 2, "unexpected character"),
-    ("a b", 2, "expected an operator"),
-    ("", 0, "empty formula"),
-    ("F", 1, "missing operand"),
-    ("Ab", 0, "unexpected character"),
-    ("F (a U)", 6, "missing operand"),
-])
+@pytest.mark.parametrize(
+    "text, column, words",
+    [
+        ("a &", 3, "missing operand"),
+        ("& a", 0, "missing operand"),
+        ("(a | b", 0, "unbalanced '('"),
+        ("a | b)", 5, "unbalanced ')'"),
+        ("a $ b", 2, "unexpected character"),
+        ("a b", 2, "expected an operator"),
+        ("", 0, "empty formula"),
+        ("F", 1, "missing operand"),
+        ("Ab", 0, "unexpected character"),
+        ("F (a U)", 6, "missing operand"),
+    ],
+)
 def test_syntax_errors_point_at_the_column(text, column, words):
     with pytest.raises(FormulaSyntaxError) as info:
         parse(text)
@@ -76,9 +82,17 @@ def test_syntax_errors_point_at_the_column(text, column, words):
 
 def test_nnf_pushes_negations_to_atoms():
     cases = {
-        "!F a": "G !a", "!G a": "F !a", "!(a U b)": "!a R !b", "!(a R b)": "!a U !b",
-        "!(a W b)": "!a M !b", "!(a M b)": "!a W !b", "!(a & b)": "!a | !b", "!!a": "a",
-        "a -> b": "!a | b", "!(a -> b)": "a & !b", "!true": "false",
+        "!F a": "G !a",
+        "!G a": "F !a",
+        "!(a U b)": "!a R !b",
+        "!(a R b)": "!a U !b",
+        "!(a W b)": "!a M !b",
+        "!(a M b)": "!a W !b",
+        "!(a & b)": "!a | !b",
+        "!!a": "a",
+        "a -> b": "!a | b",
+        "!(a -> b)": "a & !b",
+        "!true": "false",
     }
     for text, expected in cases.items():
         assert to_nnf(parse(text)) == parse(expected), text
@@ -86,26 +100,40 @@ def test_nnf_pushes_negations_to_atoms():
     assert weak == Unary("WX", Unary("!", Atom("a")))
 
 
-@pytest.mark.parametrize("text", [
-    "F bread_s & F ice_cream_s",
-    "F a & F (b & F c) & F (d & F e) & F h & (!i U h)",
-    "a M b", "X X a", "!(G a)", "!(a R b)", "(a <-> b) U c", "a -> F b", "!(a | !F b)", "true", "false",
-])
+@pytest.mark.parametrize(
+    "text",
+    [
+        "F bread_s & F ice_cream_s",
+        "F a & F (b & F c) & F (d & F e) & F h & (!i U h)",
+        "a M b",
+        "X X a",
+        "!(G a)",
+        "!(a R b)",
+        "(a <-> b) U c",
+        "a -> F b",
+        "!(a | !F b)",
+        "true",
+        "false",
+    ],
+)
 def test_cosafe_formulas_pass(text):
     nnf = check_cosafe(parse(text), text)
     assert nnf == to_nnf(parse(text))
 
 
-@pytest.mark.parametrize("text, quoted, column", [
-    ("F a & G b", "G b", 6),
-    ("F a & !F b", "!F b", 6),
-    ("a W b", "a W b", 0),
-    ("F (a R b)", "a R b", 3),
-    ("F a & !X b", "!X b", 6),
-    ("!(a -> F b)", "F b", 7),
-    ("F a <-> b", "F a <-> b", 0),
-    ("!(!G a)", "!(!G a)", 0),
-])
+@pytest.mark.parametrize(
+    "text, quoted, column",
+    [
+        ("F a & G b", "G b", 6),
+        ("F a & !F b", "!F b", 6),
+        ("a W b", "a W b", 0),
+        ("F (a R b)", "a R b", 3),
+        ("F a & !X b", "!X b", 6),
+        ("!(a -> F b)", "F b", 7),
+        ("F a <-> b", "F a <-> b", 0),
+        ("!(!G a)", "!(!G a)", 0),
+    ],
+)
 def test_not_cosafe_names_the_subformula_as_written(text, quoted, column):
     with pytest.raises(NotCoSafeError) as info:
         check_cosafe(parse(text), text)
@@ -127,8 +155,39 @@ def test_equality_ignores_spans():
     assert parse("(true)") == Const(True)
 
 
-TOKENS = ["a", "b", "foo_1", "true", "0", "1", "!", "&", "&&", "|", "||", "->", "<->", "X", "F", "G",
-          "U", "R", "W", "M", "<>", "[]", "(", ")", " ", "$", "A", "-", "<", "2", "_x"]
+TOKENS = [
+    "a",
+    "b",
+    "foo_1",
+    "true",
+    "0",
+    "1",
+    "!",
+    "&",
+    "&&",
+    "|",
+    "||",
+    "->",
+    "<->",
+    "X",
+    "F",
+    "G",
+    "U",
+    "R",
+    "W",
+    "M",
+    "<>",
+    "[]",
+    "(",
+    ")",
+    " ",
+    "$",
+    "A",
+    "-",
+    "<",
+    "2",
+    "_x",
+]
 
 
 @settings(max_examples=400, deadline=None)

@@ -31,8 +31,10 @@ def _shape(dfa):
     return dfa.n_states, sorted(dfa.accepting), [(s, dfa.bdd.to_str(g), d) for s, g, d in dfa.transitions]
 
 
-@pytest.mark.parametrize("text", ["F bread_s & F ice_cream_s", "F a & F (b & F c) & F (d & F e) & F h & (!i U h)",
-                                  "X (a M b)", "false", "true"])
+@pytest.mark.parametrize(
+    "text",
+    ["F bread_s & F ice_cream_s", "F a & F (b & F c) & F (d & F e) & F h & (!i U h)", "X (a M b)", "false", "true"],
+)
 def test_round_trip(text):
     dfa = translate(text)
     hoa = dfa_to_hoa(dfa, name=text)
@@ -62,18 +64,21 @@ def test_marked_start_state_accepts_every_word():
     assert dfa.accepts([set()]) and dfa.accepts([])
 
 
-@pytest.mark.parametrize("change, line, words", [
-    (("HOA: v1", "HOA: v2"), 1, "unsupported HOA version"),
-    (("[1] 0 {0}", "[1] 7 {0}"), 14, "out of range"),
-    (("Inf(0)", "Fin(0)"), 7, "unsupported acceptance"),
-    (("--END--", ""), 17, "expected --END--"),
-    (("[1] 0 {0}", "[3] 0 {0}"), 14, "not declared by AP"),
-    (("[1] 0 {0}", "[1 0 {0}"), 14, "expected ]"),
-    (("[1] 0 {0}", "[1] 0 {2}"), 14, "acceptance set 2"),
-    (("Start: 1", "Start: 1\nStart: 0"), 5, "more than one Start"),
-    (("[1] 0 {0}", "[1] 0&1 {0}"), 14, "universal"),
-    (("[1] 0 {0}", "[1] 0 {0}\n$"), 15, "unexpected character"),
-])
+@pytest.mark.parametrize(
+    "change, line, words",
+    [
+        (("HOA: v1", "HOA: v2"), 1, "unsupported HOA version"),
+        (("[1] 0 {0}", "[1] 7 {0}"), 14, "out of range"),
+        (("Inf(0)", "Fin(0)"), 7, "unsupported acceptance"),
+        (("--END--", ""), 17, "expected --END--"),
+        (("[1] 0 {0}", "[3] 0 {0}"), 14, "not declared by AP"),
+        (("[1] 0 {0}", "[1 0 {0}"), 14, "expected ]"),
+        (("[1] 0 {0}", "[1] 0 {2}"), 14, "acceptance set 2"),
+        (("Start: 1", "Start: 1\nStart: 0"), 5, "more than one Start"),
+        (("[1] 0 {0}", "[1] 0&1 {0}"), 14, "universal"),
+        (("[1] 0 {0}", "[1] 0 {0}\n$"), 15, "unexpected character"),
+    ],
+)
 def test_malformed_hoa_names_the_line(change, line, words):
     with pytest.raises(AutomatonError, match=words) as info:
         dfa_from_hoa(SPOT_TRANSITION_BASED.replace(*change))

@@ -17,7 +17,6 @@ import subprocess
 
 import pytest
 from hypothesis import HealthCheck, given, settings
-
 from ltlf_support import PAPER_FORMULAS, cosafe_formulas
 
 from tlplan.logic.bdd import BDD
@@ -32,17 +31,37 @@ pytestmark = [
 
 CORPUS = PAPER_FORMULAS + [
     # X
-    "X a", "X X a", "X (a & X b)", "X a | X X b", "F (a & X !b)", "a & X (b | X c)", "X (a U b)",
+    "X a",
+    "X X a",
+    "X (a & X b)",
+    "X a | X X b",
+    "F (a & X !b)",
+    "a & X (b | X c)",
+    "X (a U b)",
     # U and M
-    "a U b", "(a U b) U c", "a U (b U c)", "!a U (b & X c)", "a M b", "(a | b) M c", "a M (b U c)",
-    "(a U b) & (c U d)", "F a U b",
+    "a U b",
+    "(a U b) U c",
+    "a U (b U c)",
+    "!a U (b & X c)",
+    "a M b",
+    "(a | b) M c",
+    "a M (b U c)",
+    "(a U b) & (c U d)",
+    "F a U b",
     # nested F
-    "F (a & F (b & F (c & F d)))", "F (a & X F b)", "F (a & F b) & F (b & F a)",
+    "F (a & F (b & F (c & F d)))",
+    "F (a & X F b)",
+    "F (a & F b) & F (b & F a)",
     # disjunctions of conjunctions
-    "(F a & F b) | (F c & F d)", "(a & X b) | (c & X d)", "(F a & F b & F c) | (F d & X e)",
+    "(F a & F b) | (F c & F d)",
+    "(a & X b) | (c & X d)",
+    "(F a & F b & F c) | (F d & X e)",
     "(F a | F b) & (F c | F d) & (F e | F h)",
     # Boolean corners
-    "a & !a | F b", "(a <-> b) U c", "!(a | !F b)", "a -> F b",
+    "a & !a | F b",
+    "(a <-> b) U c",
+    "!(a | !F b)",
+    "a -> F b",
 ]
 
 
@@ -74,8 +93,9 @@ def _mona_dfa(text: str, tmp_path) -> DFA:
 
     program = tmp_path / "formula.mona"
     program.write_text(MonaProgram(LTLfParser()(_mona_syntax(parse(text)))).mona_program())
-    listing = subprocess.run(["mona", "-q", "-u", "-w", str(program)], capture_output=True, text=True,
-                             check=True, timeout=60).stdout
+    listing = subprocess.run(
+        ["mona", "-q", "-u", "-w", str(program)], capture_output=True, text=True, check=True, timeout=60
+    ).stdout
     names = [v.lower() for v in re.search(r"free variables:([^\n]*)", listing).group(1).split()]
     accepting = {int(s) for s in re.search(r"Accepting states:([^\n]*)", listing).group(1).split()}
     bdd = BDD()

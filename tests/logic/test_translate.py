@@ -7,13 +7,12 @@ import itertools
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
-
 from ltlf_support import PAPER_FORMULAS, cosafe_formulas, some_prefix_holds, words
+
 from tlplan.errors import NotCoSafeError, TlplanError
 from tlplan.logic.bdd import FALSE
 from tlplan.logic.formula import parse, to_text
 from tlplan.logic.translate import translate
-
 
 
 @settings(max_examples=300, deadline=None, suppress_health_check=[HealthCheck.too_slow])
@@ -59,10 +58,20 @@ def test_example_1():
     assert dfa.names[dfa.initial] == "F bread_s & F ice_cream_s"
 
 
-@pytest.mark.parametrize("text, n_states", [
-    ("true", 2), ("false", 1), ("a & !a", 1), ("X a", 3), ("X true", 3), ("a U b", 2), ("a M b", 2),
-    ("F (a & X b)", 3), ("X X X a", 5),
-])
+@pytest.mark.parametrize(
+    "text, n_states",
+    [
+        ("true", 2),
+        ("false", 1),
+        ("a & !a", 1),
+        ("X a", 3),
+        ("X true", 3),
+        ("a U b", 2),
+        ("a M b", 2),
+        ("F (a & X b)", 3),
+        ("X X X a", 5),
+    ],
+)
 def test_small_automata(text, n_states):
     assert translate(text).n_states == n_states
 
@@ -123,5 +132,5 @@ def test_scale_nested_eventually():
 
 def test_scale_conjunction_of_eventually():
     dfa = translate(" & ".join(f"F p{i}" for i in range(1, 9)))
-    assert dfa.n_states == 2 ** 8
-    assert len(dfa.transitions) == 3 ** 8  # each state: one edge per subset of what is left
+    assert dfa.n_states == 2**8
+    assert len(dfa.transitions) == 3**8  # each state: one edge per subset of what is left

@@ -38,11 +38,13 @@ def problems(draw, without_c: bool = False):
     # a and b always occur; c, k and j may not, which is what the relaxations are for
     labels = {p: draw(st.lists(cell, min_size=int(p in "ab"), max_size=2)) for p in PROPS}
     labels = {p: cells for p, cells in labels.items() if cells and not (without_c and p == "c")}
-    rule = st.fixed_dictionaries({
-        "from": st.sampled_from(["a", "b", "c", None]),
-        "to": st.sampled_from(["k", "j", None]),
-        "cost": st.integers(0, 9),
-    }).filter(lambda r: r["from"] or r["to"])
+    rule = st.fixed_dictionaries(
+        {
+            "from": st.sampled_from(["a", "b", "c", None]),
+            "to": st.sampled_from(["k", "j", None]),
+            "cost": st.integers(0, 9),
+        }
+    ).filter(lambda r: r["from"] or r["to"])
     return {
         "environment": {
             "grid": {"size": [rows, cols], "connectivity": draw(st.sampled_from([4, 8]))},
@@ -50,9 +52,11 @@ def problems(draw, without_c: bool = False):
             "start": draw(cell),
         },
         "formula": draw(st.sampled_from(NEED_C if without_c else FORMULAS)),
-        "relaxations": draw(st.lists(rule, min_size=int(without_c), max_size=3,
-                                     unique_by=lambda r: (r["from"], r["to"]))
-                            .map(lambda rules: rules + [{"from": "c", "to": None, "cost": 4}] * without_c)),
+        "relaxations": draw(
+            st.lists(rule, min_size=int(without_c), max_size=3, unique_by=lambda r: (r["from"], r["to"])).map(
+                lambda rules: rules + [{"from": "c", "to": None, "cost": 4}] * without_c
+            )
+        ),
         "lambda": draw(st.sampled_from([0.5, 1.0, 3.0])),
         "gamma": draw(st.sampled_from([0, 1, 5, 50])),
     }

@@ -9,9 +9,9 @@ FORMULA_LINE = 'formula: "F bread_s & F ice_cream_s"'
 
 def test_syntax_error_with_caret(files, base):
     msg = files.error(base.replace(FORMULA_LINE, 'formula: "F (bread_s &"'))
-    assert msg == ("problem.yaml:6: formula: missing operand at the end of the formula\n"
-                   "  F (bread_s &\n"
-                   "              ^")
+    assert msg == (
+        "problem.yaml:6: formula: missing operand at the end of the formula\n  F (bread_s &\n              ^"
+    )
 
 
 def test_not_cosafe(files, base):

@@ -9,17 +9,62 @@ from hypothesis import strategies as st
 from tlplan.errors import ProblemError
 from tlplan.problem import load_problem
 
-KEYS = ["name", "environment", "grid", "osm", "graphml", "dimacs", "size", "connectivity", "obstacles",
-        "obstacle_rects", "labels", "random_labels", "seed", "counts", "start", "formula", "hoa", "relaxations",
-        "from", "to", "cost", "wfse", "states", "initial", "final", "transitions", "src", "dst", "lambda",
-        "gamma", "heuristic", "file", "place", "point", "tags", "a", "b", "x"]
-scalars = st.one_of(st.none(), st.booleans(), st.integers(-5, 30), st.floats(allow_nan=True),
-                    st.sampled_from(["F a", "a", "z0", "drive", "paper", "", "G b", "F (", "x.gr", "..", "[1]"]),
-                    st.text(max_size=8))
-values = st.recursive(scalars, lambda inner: st.one_of(
-    st.lists(inner, max_size=4), st.dictionaries(st.sampled_from(KEYS), inner, max_size=5)), max_leaves=25)
-problems = st.fixed_dictionaries({}, optional={k: values for k in ["environment", "formula", "relaxations",
-                                                                  "lambda", "gamma", "name", "heuristic"]})
+KEYS = [
+    "name",
+    "environment",
+    "grid",
+    "osm",
+    "graphml",
+    "dimacs",
+    "size",
+    "connectivity",
+    "obstacles",
+    "obstacle_rects",
+    "labels",
+    "random_labels",
+    "seed",
+    "counts",
+    "start",
+    "formula",
+    "hoa",
+    "relaxations",
+    "from",
+    "to",
+    "cost",
+    "wfse",
+    "states",
+    "initial",
+    "final",
+    "transitions",
+    "src",
+    "dst",
+    "lambda",
+    "gamma",
+    "heuristic",
+    "file",
+    "place",
+    "point",
+    "tags",
+    "a",
+    "b",
+    "x",
+]
+scalars = st.one_of(
+    st.none(),
+    st.booleans(),
+    st.integers(-5, 30),
+    st.floats(allow_nan=True),
+    st.sampled_from(["F a", "a", "z0", "drive", "paper", "", "G b", "F (", "x.gr", "..", "[1]"]),
+    st.text(max_size=8),
+)
+values = st.recursive(
+    scalars,
+    lambda inner: st.one_of(st.lists(inner, max_size=4), st.dictionaries(st.sampled_from(KEYS), inner, max_size=5)),
+    max_leaves=25,
+)
+problems = st.fixed_dictionaries(
+    {}, optional={k: values for k in ["environment", "formula", "relaxations", "lambda", "gamma", "name", "heuristic"]}
+)
 SETTINGS = settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
 
 
@@ -45,7 +90,7 @@ def test_random_edits_of_a_valid_file(files, base, edits):
     text = base
     for pos, cut, insert in edits:
         pos = min(pos, len(text))
-        text = text[:pos] + insert + text[pos + cut:]
+        text = text[:pos] + insert + text[pos + cut :]
     _check(files, text)
 
 
@@ -65,8 +110,14 @@ def _paths(x, prefix=()):
             yield from _paths(v, prefix + (i,))
 
 
-WFSE_DOC = {"wfse": {"states": ["z0", "z1"], "initial": "z0", "final": ["z1"],
-                     "transitions": [{"src": "z0", "dst": "z1", "from": "bread_s", "to": None, "cost": 1}]}}
+WFSE_DOC = {
+    "wfse": {
+        "states": ["z0", "z1"],
+        "initial": "z0",
+        "final": ["z1"],
+        "transitions": [{"src": "z0", "dst": "z1", "from": "bread_s", "to": None, "cost": 1}],
+    }
+}
 
 
 @SETTINGS

@@ -66,7 +66,10 @@ def test_duplicate_key_in_flow_mapping(files):
 
 @pytest.mark.parametrize("text", ["", "\n\n", "# just a comment\n", "---\n", "null\n"])
 def test_empty_file(files, text):
-    assert files.error(text) == "problem.yaml:1: empty problem file (expected a mapping with keys environment, formula, ...)"
+    assert (
+        files.error(text)
+        == "problem.yaml:1: empty problem file (expected a mapping with keys environment, formula, ...)"
+    )
 
 
 @pytest.mark.parametrize("text, got", [("- a\n- b\n", "['a', 'b']"), ("42\n", "42"), ("'F a'\n", "'F a'")])
@@ -132,8 +135,10 @@ def test_exponent_floats_without_dot():
 
 def test_bare_word_boolean_hint(files, base):
     msg = files.error(base.replace("to: null", "to: no"))
-    assert msg == ("problem.yaml:9: relaxations[1].to: expected a proposition name matching [a-z_][a-z0-9_]* "
-                   "or null, got false (YAML reads the bare word no as false; quote it: \"no\")")
+    assert msg == (
+        "problem.yaml:9: relaxations[1].to: expected a proposition name matching [a-z_][a-z0-9_]* "
+        'or null, got false (YAML reads the bare word no as false; quote it: "no")'
+    )
 
 
 def test_bad_explicit_scalar_tag(files):

@@ -26,8 +26,9 @@ def test_relaxed_json_adds_weight_rule_epsilon():
     doc = json.loads(automaton_command_output(EXAMPLE_1, ["bread_s->bread_bakery:5", "ice_cream_s->~:12"], "json"))
     assert all(list(t) == ["src", "dst", "guard", "weight", "rule", "epsilon"] for t in doc["transitions"])
     deletion = [t for t in doc["transitions"] if t["epsilon"]]
-    assert deletion and all(t["rule"] == "ice_cream_s->~" and t["weight"] == 12 and t["guard"] == "true"
-                            for t in deletion)
+    assert deletion and all(
+        t["rule"] == "ice_cream_s->~" and t["weight"] == 12 and t["guard"] == "true" for t in deletion
+    )
     assert any(t["rule"] is None and t["weight"] == 0 for t in doc["transitions"])
 
 
@@ -53,13 +54,16 @@ def test_hoa_is_the_dfa_and_refuses_a_relaxed_automaton():
         automaton_command_output("F a", ["a->b:1"], "hoa")
 
 
-@pytest.mark.parametrize("args, error", [
-    (("G a", [], "text"), NotCoSafeError),
-    (("F (a", [], "text"), FormulaSyntaxError),
-    (("F a", ["a->b:lots"], "text"), RelaxationError),
-    (("F a", [], "svg"), TlplanError),
-    (("F a", [], "text", "nope"), TlplanError),
-])
+@pytest.mark.parametrize(
+    "args, error",
+    [
+        (("G a", [], "text"), NotCoSafeError),
+        (("F (a", [], "text"), FormulaSyntaxError),
+        (("F a", ["a->b:lots"], "text"), RelaxationError),
+        (("F a", [], "svg"), TlplanError),
+        (("F a", [], "text", "nope"), TlplanError),
+    ],
+)
 def test_bad_input_raises_tlplan_errors(args, error):
     with pytest.raises(error):
         automaton_command_output(*args)

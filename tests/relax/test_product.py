@@ -50,11 +50,14 @@ def expected_moves(pa, q, letter):
     return out
 
 
-@pytest.mark.parametrize("formula, rules", [
-    (EXAMPLE_1, EXAMPLE_1_RULES),
-    ("F a & F (b & F c) & (!i U c)", ["a->b:2", "~->i:1", "c->~:4", "b->i:3"]),
-    ("X a U (b M c)", ["a->c:1", "~->b:2", "c->~:1"]),
-])
+@pytest.mark.parametrize(
+    "formula, rules",
+    [
+        (EXAMPLE_1, EXAMPLE_1_RULES),
+        ("F a & F (b & F c) & (!i U c)", ["a->b:2", "~->i:1", "c->~:4", "b->i:3"]),
+        ("X a U (b M c)", ["a->c:1", "~->b:2", "c->~:1"]),
+    ],
+)
 def test_edges_follow_the_rule_semantics(formula, rules):
     pa = product(formula, rules)
     for q in range(pa.n_states):
@@ -115,10 +118,17 @@ def _reaches_acceptance(pa, letters):
 
 def test_explicit_wfse_allows_a_substitution_at_most_once():
     dfa_text = "F (a & X F a)"  # two visits to a; the robot only ever sees b
-    once = WFSE.from_spec({"states": ["z0", "z1"], "initial": "z0", "final": ["z0", "z1"],
-                           "transitions": [{"src": "z0", "dst": "z1", "from": "a", "to": "b", "cost": 5}]})
-    assert _reaches_acceptance(relaxed_product(translate(dfa_text), WFSE.from_rules([parse_rule("a->b:5")])),
-                               [frozenset({"b"})])
+    once = WFSE.from_spec(
+        {
+            "states": ["z0", "z1"],
+            "initial": "z0",
+            "final": ["z0", "z1"],
+            "transitions": [{"src": "z0", "dst": "z1", "from": "a", "to": "b", "cost": 5}],
+        }
+    )
+    assert _reaches_acceptance(
+        relaxed_product(translate(dfa_text), WFSE.from_rules([parse_rule("a->b:5")])), [frozenset({"b"})]
+    )
     limited = relaxed_product(translate(dfa_text), once)
     assert not _reaches_acceptance(limited, [frozenset({"b"})])
     assert _reaches_acceptance(limited, [frozenset({"b"}), frozenset({"a"})])
@@ -126,16 +136,26 @@ def test_explicit_wfse_allows_a_substitution_at_most_once():
 
 
 def test_final_states_of_the_wfse_matter():
-    must_edit = WFSE.from_spec({"states": ["z0", "z1"], "initial": "z0", "final": ["z1"],
-                                "transitions": [{"src": "z0", "dst": "z1", "from": "a", "to": "b", "cost": 5}]})
+    must_edit = WFSE.from_spec(
+        {
+            "states": ["z0", "z1"],
+            "initial": "z0",
+            "final": ["z1"],
+            "transitions": [{"src": "z0", "dst": "z1", "from": "a", "to": "b", "cost": 5}],
+        }
+    )
     pa = relaxed_product(translate("F a"), must_edit)
     assert all(pa.states[q][0] == "z1" for q in pa.accepting)
 
 
 def test_letter_tables():
     pa = product(EXAMPLE_1, EXAMPLE_1_RULES)
-    letters = [frozenset(), frozenset({"bread_bakery"}), frozenset({"ice_cream_s", "unrelated"}),
-               frozenset({"bread_bakery", "ice_cream_s"})]
+    letters = [
+        frozenset(),
+        frozenset({"bread_bakery"}),
+        frozenset({"ice_cream_s", "unrelated"}),
+        frozenset({"bread_bakery", "ice_cream_s"}),
+    ]
     t = pa.letter_tables(letters)
     assert t.n_states == pa.n_states and t.n_letters == 4 and t.initial == pa.initial
     assert t.step_indptr.shape == (pa.n_states * 4 + 1,) and t.eps_indptr.shape == (pa.n_states + 1,)
@@ -153,4 +173,6 @@ def test_letter_tables():
     # the initial state on {bread_bakery, ice_cream_s}: ice cream as is, or also bread from the bakery
     dst, _, edge = t.step(pa.initial, 3)
     assert {(pa.edges[e].rule_name, int(d) in pa.accepting) for d, e in zip(dst, edge)} == {
-        (None, False), ("bread_s->bread_bakery", True)}
+        (None, False),
+        ("bread_s->bread_bakery", True),
+    }

@@ -5,7 +5,7 @@ from __future__ import annotations
 import json
 
 import pytest
-from report_problems import grid_planning, osm_planning, solved  # noqa: F401 (fixtures)
+from report_problems import solved
 
 from tlplan.errors import TlplanError
 from tlplan.report.geojson import feature_collection, write_geojson
@@ -21,7 +21,7 @@ def test_feature_collection_of_an_osm_plan(osm_planning, tmp_path):
     for feature in collection["features"]:
         assert feature["type"] == "Feature" and set(feature) == {"type", "geometry", "properties"}
         by_kind.setdefault(feature["properties"]["kind"], []).append(feature)
-    line, = by_kind["trajectory"]
+    (line,) = by_kind["trajectory"]
     assert line["geometry"]["type"] == "LineString"
     coordinates = line["geometry"]["coordinates"]
     assert len(coordinates) == len(doc["trajectory"])
@@ -29,7 +29,7 @@ def test_feature_collection_of_an_osm_plan(osm_planning, tmp_path):
         assert position == [entry["pos"][1], entry["pos"][0]]  # [lon, lat]
         assert -123 < position[0] < -122 and 37 < position[1] < 38
     assert {tuple(f["properties"]["propositions"]) for f in by_kind["label"]} == {("a",), ("k",)}
-    relaxation, = by_kind["relaxation"]
+    (relaxation,) = by_kind["relaxation"]
     assert relaxation["properties"]["rule"] == "c->k"
     assert relaxation["geometry"]["coordinates"] == coordinates[relaxation["properties"]["step"]]
     assert by_kind["start"][0]["geometry"]["coordinates"] == coordinates[0]

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import pytest
-from report_problems import grid_planning, osm_planning, solved  # noqa: F401 (fixtures)
+from report_problems import solved
 
 from tlplan.errors import TlplanError
 from tlplan.report.plot import plot_solution, plot_study, plot_sweep
@@ -40,7 +40,7 @@ def test_sweep_and_study_figures(grid_planning, tmp_path):
     rows = sweep_gamma(grid_planning, [0, 1, 2, 4])
     plot_sweep(rows, tmp_path / "sweep.png", "sweep")
     assert_png(tmp_path / "sweep.png")
-    study_rows = [{"variant": i, "states": 10 ** i, **row} for i, row in enumerate(rows[:2], 1)]
+    study_rows = [{"variant": i, "states": 10**i, **row} for i, row in enumerate(rows[:2], 1)]
     plot_study(study_rows, tmp_path / "study.png", "study", "states", logx=True)
     assert_png(tmp_path / "study.png")
     assert [p.name for p in tmp_path.iterdir() if p.name.startswith(".")] == []  # no temporary files left

@@ -3,22 +3,33 @@
 from __future__ import annotations
 
 import pytest
-from report_problems import GRID_PROBLEM, grid_planning, planning_of  # noqa: F401 (fixture)
+from report_problems import GRID_PROBLEM, planning_of
 
 from tlplan.errors import TlplanError
-from tlplan.report.sweep import (ROW_KEYS, parse_gammas, parse_values, relative_error, rows_csv,
-                                 study, sweep_gamma, vary_problem)
+from tlplan.report.sweep import (
+    ROW_KEYS,
+    parse_gammas,
+    parse_values,
+    relative_error,
+    rows_csv,
+    study,
+    sweep_gamma,
+    vary_problem,
+)
 
 
-@pytest.mark.parametrize("text, expected", [
-    ("0,1,2,4,8,16", [0, 1, 2, 4, 8, 16]),
-    ("0:100:25", [0, 25, 50, 75, 100]),
-    ("0:90:25", [0, 25, 50, 75]),
-    ("0,1,10:30:10", [0, 1, 10, 20, 30]),
-    (" 2.5 , 0:1:0.5", [2.5, 0, 0.5, 1]),
-    ("0:0.3:0.1", [0, 0.1, 0.2, pytest.approx(0.3)]),
-    ("7", [7]),
-])
+@pytest.mark.parametrize(
+    "text, expected",
+    [
+        ("0,1,2,4,8,16", [0, 1, 2, 4, 8, 16]),
+        ("0:100:25", [0, 25, 50, 75, 100]),
+        ("0:90:25", [0, 25, 50, 75]),
+        ("0,1,10:30:10", [0, 1, 10, 20, 30]),
+        (" 2.5 , 0:1:0.5", [2.5, 0, 0.5, 1]),
+        ("0:0.3:0.1", [0, 0.1, 0.2, pytest.approx(0.3)]),
+        ("7", [7]),
+    ],
+)
 def test_gamma_lists_and_ranges(text, expected):
     assert parse_gammas(text) == expected
 
@@ -27,11 +38,20 @@ def test_integer_lists():
     assert parse_values("1:5:2,9", "--seeds", integer=True) == [1, 3, 5, 9]
 
 
-@pytest.mark.parametrize("text, message", [
-    ("", "expected a number"), ("1,,2", "expected a number"), ("abc", "'abc'"), ("-1", ">= 0"),
-    ("0:10:0", "step"), ("10:0:1", "ends before it starts"), ("1:2", "'1:2'"), ("nan", ">= 0"),
-    ("0:1:2:3", "'0:1:2:3'"),
-])
+@pytest.mark.parametrize(
+    "text, message",
+    [
+        ("", "expected a number"),
+        ("1,,2", "expected a number"),
+        ("abc", "'abc'"),
+        ("-1", ">= 0"),
+        ("0:10:0", "step"),
+        ("10:0:1", "ends before it starts"),
+        ("1:2", "'1:2'"),
+        ("nan", ">= 0"),
+        ("0:1:2:3", "'0:1:2:3'"),
+    ],
+)
 def test_bad_gamma_lists_are_user_errors(text, message):
     with pytest.raises(TlplanError, match=message) as err:
         parse_gammas(text)
@@ -74,7 +94,11 @@ def test_study_varies_seeds_and_sizes(tmp_path):
     problem = planning_of(tmp_path, RANDOM_PROBLEM).problem
     rows = study(problem, {"side": [4, 6]}, gamma=10, cache_dir=tmp_path)
     assert [(r["variant"], r["states"], r["heuristic"]) for r in rows] == [
-        (4, 16, "zero"), (4, 16, "paper"), (6, 36, "zero"), (6, 36, "paper")]
+        (4, 16, "zero"),
+        (4, 16, "paper"),
+        (6, 36, "zero"),
+        (6, 36, "paper"),
+    ]
     rows = study(problem, {"seed": [1, 2]}, gamma=10, cache_dir=tmp_path)
     assert [r["variant"] for r in rows] == [1, 1, 2, 2]
     assert problem.environment["random_labels"]["seed"] == 3  # the original is untouched

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import math
-from typing import Callable
+from collections.abc import Callable
 
 import numpy as np
 
@@ -15,8 +15,14 @@ from tlplan.search.task import ProductTask, SearchResult
 Guard = Callable[[frozenset], bool]
 
 
-def make_tables(n_states: int, initial: int, accepting: set[int], letters: list[frozenset],
-                moves: list[tuple[int, Guard, int, float]], eps: list[tuple[int, int, float]] = ()) -> LetterTables:
+def make_tables(
+    n_states: int,
+    initial: int,
+    accepting: set[int],
+    letters: list[frozenset],
+    moves: list[tuple[int, Guard, int, float]],
+    eps: list[tuple[int, int, float]] = (),
+) -> LetterTables:
     """LetterTables from PA edges ``(src, guard, dst, weight)`` (edge id = list index) and
     deletion edges ``(src, dst, weight)`` (ids continue after the moves)."""
     rows: list[list[tuple]] = [[] for _ in range(n_states * len(letters))]
@@ -30,11 +36,18 @@ def make_tables(n_states: int, initial: int, accepting: set[int], letters: list[
     step_indptr, step = _flatten(rows)
     eps_indptr, eps_flat = _flatten(eps_rows)
     return LetterTables(
-        n_states=n_states, initial=initial,
-        accepting=np.array([q in accepting for q in range(n_states)], dtype=bool), letters=list(letters),
-        step_indptr=step_indptr, step_dst=step[0].astype(np.int32), step_weight=step[1],
-        step_edge=step[2].astype(np.int32), eps_indptr=eps_indptr, eps_dst=eps_flat[0].astype(np.int32),
-        eps_weight=eps_flat[1], eps_edge=eps_flat[2].astype(np.int32),
+        n_states=n_states,
+        initial=initial,
+        accepting=np.array([q in accepting for q in range(n_states)], dtype=bool),
+        letters=list(letters),
+        step_indptr=step_indptr,
+        step_dst=step[0].astype(np.int32),
+        step_weight=step[1],
+        step_edge=step[2].astype(np.int32),
+        eps_indptr=eps_indptr,
+        eps_dst=eps_flat[0].astype(np.int32),
+        eps_weight=eps_flat[1],
+        eps_edge=eps_flat[2].astype(np.int32),
     )
 
 
@@ -55,9 +68,14 @@ def fa_and_fb(letters: list[frozenset]) -> LetterTables:
     """DFA of ``F a & F b``: 0 start, 1 saw a, 2 saw b, 3 accepting."""
     a, b = (lambda L: "a" in L), (lambda L: "b" in L)
     moves = [
-        (0, lambda L: a(L) and b(L), 3, 0), (0, lambda L: a(L) and not b(L), 1, 0),
-        (0, lambda L: b(L) and not a(L), 2, 0), (0, lambda L: not a(L) and not b(L), 0, 0),
-        (1, b, 3, 0), (1, lambda L: not b(L), 1, 0), (2, a, 3, 0), (2, lambda L: not a(L), 2, 0),
+        (0, lambda L: a(L) and b(L), 3, 0),
+        (0, lambda L: a(L) and not b(L), 1, 0),
+        (0, lambda L: b(L) and not a(L), 2, 0),
+        (0, lambda L: not a(L) and not b(L), 0, 0),
+        (1, b, 3, 0),
+        (1, lambda L: not b(L), 1, 0),
+        (2, a, 3, 0),
+        (2, lambda L: not a(L), 2, 0),
         (3, lambda L: True, 3, 0),
     ]
     return make_tables(4, 0, {3}, letters, moves)
@@ -68,8 +86,12 @@ def f_a_then_b_relaxed(letters: list[frozenset], sub: float = 5.0, delete: float
     visit may be deleted (an ε move, penalty ``delete``)."""
     a, b, c = (lambda L: "a" in L), (lambda L: "b" in L), (lambda L: "c" in L)
     moves = [
-        (0, lambda L: a(L) and b(L), 2, 0), (0, lambda L: a(L) and not b(L), 1, 0), (0, lambda L: not a(L), 0, 0),
-        (1, b, 2, 0), (1, lambda L: not b(L), 1, 0), (1, lambda L: c(L) and not b(L), 2, sub),
+        (0, lambda L: a(L) and b(L), 2, 0),
+        (0, lambda L: a(L) and not b(L), 1, 0),
+        (0, lambda L: not a(L), 0, 0),
+        (1, b, 2, 0),
+        (1, lambda L: not b(L), 1, 0),
+        (1, lambda L: c(L) and not b(L), 2, sub),
         (2, lambda L: True, 2, 0),
     ]
     return make_tables(3, 0, {2}, letters, moves, eps=[(1, 2, delete)])
@@ -91,8 +113,10 @@ def random_tables(rng: np.random.Generator, letters: list[frozenset]) -> LetterT
         if src + 1 < n:  # a chain of progress, so that acceptance is often reachable
             c = int(rng.integers(len(letters)))
             moves.append((src, lambda L, c=c: L == letters[c], src + 1, weights[rng.integers(len(weights))]))
-    eps = [(int(rng.integers(n)), int(rng.integers(n)), weights[rng.integers(1, len(weights))])
-           for _ in range(int(rng.integers(0, 3)))]
+    eps = [
+        (int(rng.integers(n)), int(rng.integers(n)), weights[rng.integers(1, len(weights))])
+        for _ in range(int(rng.integers(0, 3)))
+    ]
     return make_tables(n, 0, accepting, letters, moves, eps)
 
 
@@ -132,8 +156,11 @@ def replay_cost(task: ProductTask, result: SearchResult) -> float:
     starts = {(x, q, e): g for x, q, g, e in task.initial_states()}
     cost = starts[(first.node, first.state, first.edge)]
     for prev, step in zip(path, path[1:]):
-        moves = [c for x2, q2, c, e, eps in task.successors(prev.node, prev.state)
-                 if (x2, q2, e, eps) == (step.node, step.state, step.edge, step.epsilon)]
+        moves = [
+            c
+            for x2, q2, c, e, eps in task.successors(prev.node, prev.state)
+            if (x2, q2, e, eps) == (step.node, step.state, step.edge, step.epsilon)
+        ]
         assert moves, f"no move {prev} -> {step}"
         assert not task.is_goal(prev.state), "the path runs on past a goal"
         cost += min(moves)

@@ -15,8 +15,13 @@ from tlplan.search.heuristics.table import HeuristicTable
 from tlplan.search.kernel import INITIAL_CAPACITY
 from tlplan.search.task import ProductTask
 
-EXACT = [("reference", "zero"), ("kernel", "zero"), ("kernel", "admissible"), ("reference", "admissible"),
-         ("explicit", "zero")]
+EXACT = [
+    ("reference", "zero"),
+    ("kernel", "zero"),
+    ("kernel", "admissible"),
+    ("reference", "admissible"),
+    ("explicit", "zero"),
+]
 
 
 def grid_task(size: int, labels: dict[str, list[int]], tables=fa_and_fb) -> ProductTask:
@@ -40,8 +45,9 @@ def test_start_label_is_read_first(engine):
 
 
 @pytest.mark.parametrize("engine", ENGINES)
-@pytest.mark.parametrize("sub, delete, cost, epsilon", [(5.0, 7.0, 7.0, False), (10.0, 7.0, 8.0, True),
-                                                         (10.0, 20.0, 9.0, False)])
+@pytest.mark.parametrize(
+    "sub, delete, cost, epsilon", [(5.0, 7.0, 7.0, False), (10.0, 7.0, 8.0, True), (10.0, 20.0, 9.0, False)]
+)
 def test_cheapest_relaxation_wins(engine, sub, delete, cost, epsilon):
     # a at 1, c (may stand in for b) at 2, b at 9: real b costs 9 travel, substitution 2 + sub, deletion 1 + delete
     task = line_task({"a": [1], "c": [2], "b": [9]}, n=10, tables=lambda L: f_a_then_b_relaxed(L, sub, delete))
@@ -84,8 +90,16 @@ def test_kernel_reopens_for_an_inconsistent_heuristic():
         truth = cost_to_go(task)
         # Admissible but not consistent: a random fraction of the true cost-to-go, state by state.
         D = np.array([[truth[x, q] * rng.random() for x in range(task.ts.n_nodes)] for q in range(task.n_states)])
-        h = HeuristicTable("noisy", np.full(task.n_states, np.inf), np.arange(task.n_states + 1),
-                           np.arange(task.n_states), np.zeros(task.n_states), D, admissible=True, consistent=False)
+        h = HeuristicTable(
+            "noisy",
+            np.full(task.n_states, np.inf),
+            np.arange(task.n_states + 1),
+            np.arange(task.n_states),
+            np.zeros(task.n_states),
+            D,
+            admissible=True,
+            consistent=False,
+        )
         result, optimal = solve(task, h, "kernel"), solve(task, "zero", "explicit")
         assert result.status == optimal.status
         assert result.extra["optimal"]

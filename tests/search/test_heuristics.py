@@ -76,9 +76,20 @@ def test_admissible_is_exact_on_a_line():
 def test_dense_letter_gets_no_distance_row():
     # "X a"-like: the empty letter (most nodes) moves the PA forward; its distance is taken as 0.
     def tables(letters):
-        return make_tables(3, 0, {2}, letters, [(0, lambda L: not L, 1, 0), (0, lambda L: bool(L), 0, 0),
-                                                (1, lambda L: "a" in L, 2, 0), (1, lambda L: "a" not in L, 1, 0),
-                                                (2, lambda L: True, 2, 0)])
+        return make_tables(
+            3,
+            0,
+            {2},
+            letters,
+            [
+                (0, lambda L: not L, 1, 0),
+                (0, lambda L: bool(L), 0, 0),
+                (1, lambda L: "a" in L, 2, 0),
+                (1, lambda L: "a" not in L, 1, 0),
+                (2, lambda L: True, 2, 0),
+            ],
+        )
+
     task = line_task({"a": [5]}, tables=tables)
     h = admissible.build(task)
     assert h.extra["targets"] == 2 and h.extra["distance_arrays"] == 1  # the dense letter has no array

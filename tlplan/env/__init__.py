@@ -6,8 +6,8 @@ Every loader returns a :class:`~tlplan.env.ts.TransitionSystem`;
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from pathlib import Path
-from typing import Callable
 
 from tlplan.env.cache import GraphCache
 from tlplan.env.dimacs import load_dimacs

@@ -49,7 +49,9 @@ def read_dimacs(graph: Path, coordinates: Path | None = None) -> TransitionSyste
     n, m = _problem_line(_PROBLEM_GR, data, graph, "p sp <nodes> <arcs>")
     arcs = _numbers(data, graph, n_cols=3)
     if len(arcs) != m:
-        raise EnvironmentLoadError(f"{graph}: the problem line declares {m} arcs, the file has {len(arcs)} (truncated?)")
+        raise EnvironmentLoadError(
+            f"{graph}: the problem line declares {m} arcs, the file has {len(arcs)} (truncated?)"
+        )
     tails, heads = _ids(arcs[:, 0], n, graph), _ids(arcs[:, 1], n, graph)
     if np.any(arcs[:, 2] < 0) or not np.all(np.isfinite(arcs[:, 2])):
         raise EnvironmentLoadError(f"{graph}: arc lengths must be finite and >= 0")
@@ -135,7 +137,9 @@ def _read_coordinates(file: Path, n: int) -> np.ndarray:
     return pos
 
 
-def load_dimacs(spec: dict, base_dir: Path, cache: GraphCache, path: tuple = ("environment", "dimacs")) -> TransitionSystem:
+def load_dimacs(
+    spec: dict, base_dir: Path, cache: GraphCache, path: tuple = ("environment", "dimacs")
+) -> TransitionSystem:
     """Load a ``dimacs: {graph: X.gr, coordinates: X.co}`` mapping (through the cache)."""
     graph = resolve_file(spec.get("graph"), base_dir, path + ("graph",))
     coordinates = spec.get("coordinates")

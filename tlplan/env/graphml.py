@@ -20,7 +20,9 @@ if TYPE_CHECKING:  # networkx is imported where used: it costs CLI start-up othe
 _LATLON_CRS = {"epsg:4326", "wgs84", "wgs 84", "+proj=longlat +datum=wgs84 +no_defs"}
 
 
-def load_graphml(spec: dict, base_dir: Path, cache: GraphCache, path: tuple = ("environment", "graphml")) -> TransitionSystem:
+def load_graphml(
+    spec: dict, base_dir: Path, cache: GraphCache, path: tuple = ("environment", "graphml")
+) -> TransitionSystem:
     """Load a ``graphml: {file: X.graphml, weight: length}`` mapping (through the cache)."""
     file = resolve_file(spec.get("file"), base_dir, path + ("file",))
     weight = spec.get("weight", "length")
@@ -65,7 +67,9 @@ def ts_from_networkx(graph: nx.Graph, weight: str, source: Path | str) -> Transi
     indptr, indices, weights = csr_from_arcs(len(nodes), tails, heads, lengths)
     crs = str(graph.graph.get("crs", "unknown"))
     meta = {"source": str(source), "crs": "EPSG:4326" if crs.lower() in _LATLON_CRS else crs, "weight": weight}
-    return TransitionSystem(indptr, indices, weights, keys=_keys(nodes), pos=_positions(graph, nodes), kind="graphml", meta=meta)
+    return TransitionSystem(
+        indptr, indices, weights, keys=_keys(nodes), pos=_positions(graph, nodes), kind="graphml", meta=meta
+    )
 
 
 def feature_points(source: str, queries: list[TagQuery]) -> list[np.ndarray]:
@@ -93,13 +97,19 @@ def _read(file: Path) -> nx.Graph:
 
 def _edge_length(data: dict, weight: str, u: Any, v: Any, source: Path | str) -> float:
     if weight not in data:
-        raise EnvironmentLoadError(f"{source}: edge ({u}, {v}) has no '{weight}' attribute (set weight: to another one)")
+        raise EnvironmentLoadError(
+            f"{source}: edge ({u}, {v}) has no '{weight}' attribute (set weight: to another one)"
+        )
     try:
         length = float(data[weight])
     except (TypeError, ValueError):
-        raise EnvironmentLoadError(f"{source}: edge ({u}, {v}) has a non-numeric '{weight}': {data[weight]!r}") from None
+        raise EnvironmentLoadError(
+            f"{source}: edge ({u}, {v}) has a non-numeric '{weight}': {data[weight]!r}"
+        ) from None
     if not length >= 0 or length == float("inf"):
-        raise EnvironmentLoadError(f"{source}: edge ({u}, {v}) has '{weight}' {length}; lengths must be finite and >= 0")
+        raise EnvironmentLoadError(
+            f"{source}: edge ({u}, {v}) has '{weight}' {length}; lengths must be finite and >= 0"
+        )
     return length
 
 
@@ -112,6 +122,8 @@ def _keys(nodes: list) -> list:
 
 def _positions(graph: nx.Graph, nodes: list) -> np.ndarray:
     try:
-        return np.array([[float(graph.nodes[n]["y"]), float(graph.nodes[n]["x"])] for n in nodes], dtype=np.float64).reshape(-1, 2)
+        return np.array(
+            [[float(graph.nodes[n]["y"]), float(graph.nodes[n]["x"])] for n in nodes], dtype=np.float64
+        ).reshape(-1, 2)
     except (KeyError, TypeError, ValueError):
         return np.zeros((len(nodes), 2))

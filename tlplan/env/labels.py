@@ -9,7 +9,8 @@ that match, each snapped to its nearest node.
 from __future__ import annotations
 
 import warnings
-from typing import Any, Callable
+from collections.abc import Callable
+from typing import Any
 
 import numpy as np
 
@@ -41,7 +42,9 @@ class NodeResolver:
         Where matched feature positions are cached.
     """
 
-    def __init__(self, ts: TransitionSystem, feature_reader: FeatureReader | None = None, cache: GraphCache | None = None):
+    def __init__(
+        self, ts: TransitionSystem, feature_reader: FeatureReader | None = None, cache: GraphCache | None = None
+    ):
         self.ts = ts
         self.feature_reader = feature_reader
         self.cache = cache
@@ -163,7 +166,9 @@ def resolve_labels(resolver: NodeResolver, spec: Any, path: tuple) -> dict[str, 
         found = resolver.tagged([q for _, _, q in queries], path)
         for (prop, where, query), nodes in zip(queries, found):
             if len(nodes) == 0:
-                warnings.warn(f"{'.'.join(map(str, where))}: no feature matches tags {query}", LabelWarning, stacklevel=2)
+                warnings.warn(
+                    f"{'.'.join(map(str, where))}: no feature matches tags {query}", LabelWarning, stacklevel=2
+                )
             parts[prop].append(nodes)
     return {prop: _sorted_nodes(chunks) for prop, chunks in parts.items()}
 
@@ -191,7 +196,9 @@ def random_labels(ts: TransitionSystem, spec: Any, labels: dict[str, np.ndarray]
         count = _draw_count(rng, counts[prop], path + ("counts", prop))
         free = np.flatnonzero(~taken)
         if count > len(free):
-            raise ProblemError(f"cannot place {count} '{prop}' labels: only {len(free)} free nodes left", path=path + ("counts", prop))
+            raise ProblemError(
+                f"cannot place {count} '{prop}' labels: only {len(free)} free nodes left", path=path + ("counts", prop)
+            )
         chosen = rng.choice(free, size=count, replace=False)
         taken[chosen] = True
         result[prop] = _sorted_nodes([result.get(prop, np.zeros(0, dtype=np.int64)), chosen])
@@ -211,4 +218,3 @@ def _sorted_nodes(chunks: list[np.ndarray]) -> np.ndarray:
     if not chunks:
         return np.zeros(0, dtype=np.int32)
     return np.unique(np.concatenate(chunks)).astype(np.int32)
-

@@ -24,8 +24,8 @@ from __future__ import annotations
 import contextlib
 import importlib.metadata
 import re
+from collections.abc import Iterator
 from pathlib import Path
-from typing import Iterator
 
 import numpy as np
 import osmium
@@ -50,7 +50,10 @@ def load_osm(spec: dict, base_dir: Path, cache: GraphCache, path: tuple = ("envi
     """Load an ``osm: {file: ... | place: ..., network_type: drive}`` mapping (through the cache)."""
     network_type = spec.get("network_type", "drive")
     if network_type not in NETWORK_TYPES:
-        raise ProblemError(f"network_type must be one of {', '.join(NETWORK_TYPES)}, got {network_type!r}", path=path + ("network_type",))
+        raise ProblemError(
+            f"network_type must be one of {', '.join(NETWORK_TYPES)}, got {network_type!r}",
+            path=path + ("network_type",),
+        )
     if ("file" in spec) == ("place" in spec):
         raise ProblemError("give exactly one of file: (a local extract) or place: (downloaded)", path=path)
     if "place" in spec:
@@ -315,8 +318,15 @@ def download_place(place: object, network_type: str, cache: GraphCache, path: tu
             raise EnvironmentLoadError(
                 f"could not reach OpenStreetMap to download {place!r} (offline?); use `file:` with a local extract"
             ) from exc
-        except (osmnx._errors.InsufficientResponseError, osmnx._errors.ResponseStatusCodeError, ValueError, TypeError) as exc:
-            raise EnvironmentLoadError(f"OpenStreetMap has no usable '{network_type}' network for {place!r}: {exc}") from exc
+        except (
+            osmnx._errors.InsufficientResponseError,
+            osmnx._errors.ResponseStatusCodeError,
+            ValueError,
+            TypeError,
+        ) as exc:
+            raise EnvironmentLoadError(
+                f"OpenStreetMap has no usable '{network_type}' network for {place!r}: {exc}"
+            ) from exc
     ts = strong_part(ts_from_networkx(graph, "length", source=f"place:{place}"))
     ts.kind = "osm"
     ts.meta.update(crs="EPSG:4326", network_type=network_type)

@@ -70,7 +70,9 @@ def road_network(n_nodes: int = 378_040, n_arcs: int = 1_131_664, seed: int = 0)
     lengths = np.maximum(1.0, np.round(np.linalg.norm(pos[tails] - pos[heads], axis=1)))
     indptr, indices, weights = csr_from_arcs(n_nodes, tails, heads, lengths)
     meta = {"crs": "synthetic", "generator": {"n_nodes": n_nodes, "n_arcs": n_arcs, "seed": seed}}
-    return TransitionSystem(indptr, indices, weights, keys=list(range(1, n_nodes + 1)), pos=pos, kind="dimacs", meta=meta)
+    return TransitionSystem(
+        indptr, indices, weights, keys=list(range(1, n_nodes + 1)), pos=pos, kind="dimacs", meta=meta
+    )
 
 
 def _lattice_streets(n: int, cols: int) -> np.ndarray:

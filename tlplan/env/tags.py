@@ -7,7 +7,8 @@ matches a feature that satisfies *any* of them, as osmnx's does.
 
 from __future__ import annotations
 
-from typing import Any, Mapping
+from collections.abc import Mapping
+from typing import Any
 
 from tlplan.errors import ProblemError
 
@@ -19,8 +20,10 @@ def check_query(query: Any, path: tuple) -> TagQuery:
     if not isinstance(query, dict) or not query:
         raise ProblemError(f"tags must be a non-empty mapping like {{amenity: fuel}}, got {query!r}", path=path)
     for key, value in query.items():
-        ok = value is True or isinstance(value, str) or (
-            isinstance(value, list) and value and all(isinstance(v, str) for v in value)
+        ok = (
+            value is True
+            or isinstance(value, str)
+            or (isinstance(value, list) and value and all(isinstance(v, str) for v in value))
         )
         if not ok:
             raise ProblemError(f"tag {key}: expected a string, a list of strings or true, got {value!r}", path=path)

@@ -21,7 +21,7 @@ True
 
 from __future__ import annotations
 
-from typing import Iterable, Mapping
+from collections.abc import Iterable, Mapping
 
 FALSE = 0
 TRUE = 1

@@ -9,8 +9,8 @@ word is accepted as soon as one of its prefixes is.
 from __future__ import annotations
 
 from collections import deque
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
-from typing import Iterable, Sequence
 
 from tlplan.logic.bdd import BDD, FALSE
 from tlplan.logic.graphs import coreachable
@@ -88,13 +88,13 @@ class DFA:
 
     # -- canonical forms ---------------------------------------------------
 
-    def trim(self) -> "DFA":
+    def trim(self) -> DFA:
         """Keep the states reachable from the initial state that can reach
         acceptance (the initial state always stays), numbered in BFS order."""
         alive = self._coreachable() | {self.initial}
         return self._renumbered({s: s for s in alive})
 
-    def minimise(self) -> "DFA":
+    def minimise(self) -> DFA:
         """The minimal trimmed DFA of the same language, numbered in BFS order.
 
         Partition refinement: a state's signature is the map from each
@@ -137,7 +137,7 @@ class DFA:
                 into[b] = self.bdd.apply_or(into[b], guard) if b in into else guard
         return block[s], frozenset(into.items())
 
-    def _renumbered(self, cls: dict[int, int]) -> "DFA":
+    def _renumbered(self, cls: dict[int, int]) -> DFA:
         """The quotient by ``cls`` (state -> class; states absent are dropped),
         renumbered by BFS from the initial class, out-edges visited in order;
         parallel edges are merged into one guard."""

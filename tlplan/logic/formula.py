@@ -78,8 +78,17 @@ class Binary(Formula):
 # -- lexer -------------------------------------------------------------------
 
 _SYMBOLS = [  # longest first, so "<->" wins over "<>" and "->"
-    ("<->", "<->"), ("->", "->"), ("&&", "&"), ("||", "|"), ("<>", "F"), ("[]", "G"),
-    ("!", "!"), ("&", "&"), ("|", "|"), ("(", "("), (")", ")"),
+    ("<->", "<->"),
+    ("->", "->"),
+    ("&&", "&"),
+    ("||", "|"),
+    ("<>", "F"),
+    ("[]", "G"),
+    ("!", "!"),
+    ("&", "&"),
+    ("|", "|"),
+    ("(", "("),
+    (")", ")"),
 ]
 _LETTER_OPS = set("XFGURWM")
 
@@ -287,8 +296,7 @@ def is_boolean(f: Formula) -> bool:
 # -- negation normal form ----------------------------------------------------
 
 # Dual of each operator under negation (finite traces: strong X <-> weak X).
-_DUAL = {"&": "|", "|": "&", "U": "R", "R": "U", "W": "M", "M": "W", "F": "G", "G": "F",
-         "X": "WX", "WX": "X"}
+_DUAL = {"&": "|", "|": "&", "U": "R", "R": "U", "W": "M", "M": "W", "F": "G", "G": "F", "X": "WX", "WX": "X"}
 
 
 def to_nnf(f: Formula, negate: bool = False) -> Formula:
@@ -320,8 +328,7 @@ def to_nnf(f: Formula, negate: bool = False) -> Formula:
 
 def _expand_iff(f: Binary) -> Formula:
     both = Binary("&", f.left, f.right, span=f.span)
-    neither = Binary("&", Unary("!", f.left, span=f.left.span), Unary("!", f.right, span=f.right.span),
-                     span=f.span)
+    neither = Binary("&", Unary("!", f.left, span=f.left.span), Unary("!", f.right, span=f.right.span), span=f.span)
     return Binary("|", both, neither, span=f.span)
 
 
@@ -355,9 +362,7 @@ def check_cosafe(f: Formula, text: str) -> Formula:
         start, end = _unwrapped(text, *bad.span)
         quoted = text[start:end]
         note = "" if parse(quoted) == bad else f"in negation normal form: {to_text(bad)}; "
-        raise NotCoSafeError(
-            f"not syntactically co-safe: {quoted!r} ({note}{_WHY[bad.op]}; {_ALLOWED})", text, start
-        )
+        raise NotCoSafeError(f"not syntactically co-safe: {quoted!r} ({note}{_WHY[bad.op]}; {_ALLOWED})", text, start)
     return nnf
 
 
@@ -386,8 +391,9 @@ def _check_iff(f: Formula, text: str) -> None:
         if isinstance(g, Binary) and g.op == "<->" and not (is_boolean(g.left) and is_boolean(g.right)):
             start, end = g.span
             raise NotCoSafeError(
-                f"not syntactically co-safe: {text[start:end]!r} ('<->' is only allowed between "
-                "Boolean subformulas)", text, start
+                f"not syntactically co-safe: {text[start:end]!r} ('<->' is only allowed between Boolean subformulas)",
+                text,
+                start,
             )
 
 

@@ -317,8 +317,15 @@ def _as_dfa(reader: _HoaReader, start, edges, marked_states, names) -> DFA:
     transitions = [(s, g, sink if marked or d in marked_states else d) for s, g, d, marked in edges]
     transitions.append((sink, TRUE, sink))
     state_names = [names.get(s, str(s)) for s in range(n)] + ["accepted"]
-    dfa = DFA(tuple(reader.ap), reader.bdd, n + 1, sink if start in marked_states else start,
-              frozenset({sink}), transitions, state_names)
+    dfa = DFA(
+        tuple(reader.ap),
+        reader.bdd,
+        n + 1,
+        sink if start in marked_states else start,
+        frozenset({sink}),
+        transitions,
+        state_names,
+    )
     if not dfa.is_deterministic():
         raise AutomatonError("HOA: the automaton is not deterministic (overlapping guards out of a state)")
     return dfa.minimise()

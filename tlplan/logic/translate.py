@@ -36,7 +36,6 @@ from __future__ import annotations
 
 import gc
 from contextlib import contextmanager
-from typing import Union
 
 from tlplan.errors import TlplanError
 from tlplan.logic.bdd import BDD, FALSE, TRUE
@@ -57,7 +56,7 @@ Partition = dict  # Residual -> BDD guard, cells with the false residual left ou
 T_TRUE, T_FALSE = 0, 1  # term ids of the constants
 
 
-def translate(formula: Union[str, Formula], backend: str = "native") -> DFA:
+def translate(formula: str | Formula, backend: str = "native") -> DFA:
     """Translate a syntactically co-safe formula into a minimal trimmed DFA.
 
     Parameters

@@ -30,8 +30,8 @@ Examples
 
 from __future__ import annotations
 
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
-from typing import Iterable, Sequence
 
 import numpy as np
 
@@ -100,7 +100,9 @@ class RelaxedAutomaton:
         """Ids of the letter-reading edges of ``q`` enabled by ``robot_letter``,
         sorted by (dst, weight, edge id) as in :meth:`letter_tables`."""
         held = frozenset(robot_letter)
-        enabled = [i for i in self._out[q] if not self.edges[i].epsilon and self.bdd.evaluate(self.edges[i].guard, held)]
+        enabled = [
+            i for i in self._out[q] if not self.edges[i].epsilon and self.bdd.evaluate(self.edges[i].guard, held)
+        ]
         return sorted(enabled, key=self._order)
 
     def epsilon_moves(self, q: int) -> list[int]:
@@ -145,9 +147,18 @@ class RelaxedAutomaton:
         step_indptr, step_dst, step_weight, step_edge = self._csr(step_rows)
         eps_indptr, eps_dst, eps_weight, eps_edge = self._csr(eps_rows)
         return LetterTables(
-            n_states=self.n_states, initial=self.initial, accepting=accepting, letters=held,
-            step_indptr=step_indptr, step_dst=step_dst, step_weight=step_weight, step_edge=step_edge,
-            eps_indptr=eps_indptr, eps_dst=eps_dst, eps_weight=eps_weight, eps_edge=eps_edge,
+            n_states=self.n_states,
+            initial=self.initial,
+            accepting=accepting,
+            letters=held,
+            step_indptr=step_indptr,
+            step_dst=step_dst,
+            step_weight=step_weight,
+            step_edge=step_edge,
+            eps_indptr=eps_indptr,
+            eps_dst=eps_dst,
+            eps_weight=eps_weight,
+            eps_edge=eps_edge,
         )
 
     def _csr(self, rows: list[list[int]]):

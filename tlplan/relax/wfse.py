@@ -28,8 +28,9 @@ from __future__ import annotations
 
 import math
 import re
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
-from typing import Any, Mapping, Sequence
+from typing import Any
 
 from tlplan.errors import RelaxationError
 from tlplan.logic.formula import ATOM_RE, KEYWORDS
@@ -60,7 +61,7 @@ class Rule:
         object.__setattr__(self, "cost", float(self.cost))
 
     @classmethod
-    def from_dict(cls, spec: Mapping[str, Any]) -> "Rule":
+    def from_dict(cls, spec: Mapping[str, Any]) -> Rule:
         """A rule from ``{"from": a | None, "to": b | None, "cost": w}`` (a problem file's entry)."""
         if not isinstance(spec, Mapping):
             raise RelaxationError(f"a rule must be a mapping {{from, to, cost}}, not {spec!r}")
@@ -87,8 +88,7 @@ class Rule:
 def _check_prop(prop: Any) -> None:
     if not isinstance(prop, str) or not ATOM_RE.fullmatch(prop) or prop in KEYWORDS:
         raise RelaxationError(
-            f"{prop!r} is not a proposition name (lower-case letters, digits and '_', "
-            "starting with a letter or '_')"
+            f"{prop!r} is not a proposition name (lower-case letters, digits and '_', starting with a letter or '_')"
         )
 
 
@@ -137,12 +137,12 @@ class WFSE:
     transitions: tuple[EditTransition, ...]
 
     @classmethod
-    def from_rules(cls, rules: Sequence[Rule]) -> "WFSE":
+    def from_rules(cls, rules: Sequence[Rule]) -> WFSE:
         """One state ``z0``, initial and final, with a self-loop per rule."""
         return cls(("z0",), "z0", frozenset({"z0"}), tuple(EditTransition("z0", "z0", r) for r in rules))
 
     @classmethod
-    def from_spec(cls, spec: Mapping[str, Any]) -> "WFSE":
+    def from_spec(cls, spec: Mapping[str, Any]) -> WFSE:
         """An explicit WFSE, e.g. to allow a substitution at most once::
 
             {"states": ["z0", "z1"], "initial": "z0", "final": ["z0", "z1"],
@@ -222,5 +222,8 @@ def _edit(t: Any, states: tuple[str, ...], i: int) -> EditTransition:
         rule = Rule.from_dict({k: v for k, v in t.items() if k in ("from", "to", "cost")})
     except RelaxationError as exc:
         raise RelaxationError(f"{what}: {exc}") from None
-    return EditTransition(_known_state(t["src"], states, f"transitions[{i}].src"),
-                          _known_state(t["dst"], states, f"transitions[{i}].dst"), rule)
+    return EditTransition(
+        _known_state(t["src"], states, f"transitions[{i}].src"),
+        _known_state(t["dst"], states, f"transitions[{i}].dst"),
+        rule,
+    )

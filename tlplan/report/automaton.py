@@ -13,7 +13,7 @@ transition also has ``"weight"``, ``"rule"`` (null for the pass-through) and
 from __future__ import annotations
 
 import json
-from typing import Sequence, Union
+from collections.abc import Sequence
 
 from tlplan.errors import AutomatonError, TlplanError
 from tlplan.logic.dfa import DFA
@@ -22,7 +22,7 @@ from tlplan.logic.translate import translate
 from tlplan.relax.product import RelaxedAutomaton, relaxed_product
 from tlplan.relax.wfse import WFSE, parse_rule
 
-Automaton = Union[DFA, RelaxedAutomaton]
+Automaton = DFA | RelaxedAutomaton
 FORMATS = ("text", "json", "dot", "hoa")
 
 
@@ -74,7 +74,7 @@ class _View:
         self.edges = edges  # list of dicts: src, dst, guard (+ weight, rule, epsilon)
 
     @classmethod
-    def of(cls, automaton: Automaton) -> "_View":
+    def of(cls, automaton: Automaton) -> _View:
         bdd = automaton.bdd
         if isinstance(automaton, DFA):
             labels = automaton.names or [""] * automaton.n_states
@@ -83,19 +83,32 @@ class _View:
         names = automaton.dfa.names
         labels = [f"({z}, {s})" + (f" {names[s]}" if names else "") for z, s in automaton.states]
         edges = [
-            {"src": e.src, "dst": e.dst, "guard": bdd.to_str(e.guard), "weight": e.weight,
-             "rule": e.rule_name, "epsilon": e.epsilon}
+            {
+                "src": e.src,
+                "dst": e.dst,
+                "guard": bdd.to_str(e.guard),
+                "weight": e.weight,
+                "rule": e.rule_name,
+                "epsilon": e.epsilon,
+            }
             for e in automaton.edges
         ]
         return cls("relaxed automaton", automaton.n_states, automaton.initial, automaton.accepting, labels, edges)
 
 
 def _json(view: _View) -> str:
-    return json.dumps(
-        {"initial": view.initial, "accepting": view.accepting, "states": list(range(view.n_states)),
-         "transitions": view.edges},
-        indent=2,
-    ) + "\n"
+    return (
+        json.dumps(
+            {
+                "initial": view.initial,
+                "accepting": view.accepting,
+                "states": list(range(view.n_states)),
+                "transitions": view.edges,
+            },
+            indent=2,
+        )
+        + "\n"
+    )
 
 
 def _edge_text(edge: dict) -> str:
@@ -125,7 +138,7 @@ def _dot(view: _View) -> str:
     lines = ["digraph automaton {", "  rankdir=LR;", '  init [shape=point, label=""];']
     for s in range(view.n_states):
         shape = "doublecircle" if s in view.accepting else "circle"
-        lines.append(f'  {s} [shape={shape}, tooltip={json.dumps(view.state_labels[s])}];')
+        lines.append(f"  {s} [shape={shape}, tooltip={json.dumps(view.state_labels[s])}];")
     lines.append(f"  init -> {view.initial};")
     for e in view.edges:
         label = "ε" if e.get("epsilon") else e["guard"]

@@ -58,29 +58,52 @@ def targets(runs, warm_s: float) -> list[str]:
     def row(text, measured, ok):
         rows.append(f"| {text} | {measured} | {'yes' if ok else 'no'} |")
 
-    same = [w for w in names if adm[w].cost is not None and h0[w].cost is not None
-            and abs(adm[w].cost - h0[w].cost) <= 1e-9 * max(1.0, abs(h0[w].cost))]
-    row("admissible J equals h0's J (rel. diff < 1e-9)", f"{len(same)}/{len(names)} workloads",
-        bool(names) and len(same) == len(names))
-    ratios = [adm[w].stat("expanded") / h0[w].stat("expanded") for w in names
-              if adm[w].stat("expanded") and h0[w].stat("expanded")]
+    same = [
+        w
+        for w in names
+        if adm[w].cost is not None
+        and h0[w].cost is not None
+        and abs(adm[w].cost - h0[w].cost) <= 1e-9 * max(1.0, abs(h0[w].cost))
+    ]
+    row(
+        "admissible J equals h0's J (rel. diff < 1e-9)",
+        f"{len(same)}/{len(names)} workloads",
+        bool(names) and len(same) == len(names),
+    )
+    ratios = [
+        adm[w].stat("expanded") / h0[w].stat("expanded")
+        for w in names
+        if adm[w].stat("expanded") and h0[w].stat("expanded")
+    ]
     geo = math.exp(sum(map(math.log, ratios)) / len(ratios)) if ratios else math.nan
     row("expanded(admissible) / expanded(h0), geometric mean ≤ 1 %", f"{100 * geo:.3f} %", geo <= 0.01)
     worst = max((adm[w].stat("runtime_s") or math.inf for w in adm), default=math.nan)
     row("runtime_s (precompute + search) ≤ 1 s, every workload (default)", f"max {worst:.3f} s", worst <= 1.0)
-    speedups = [ref[w].stat("runtime_s") / adm[w].stat("runtime_s") for w in adm
-                if w in ref and ref[w].stat("runtime_s") and adm[w].stat("runtime_s")]
+    speedups = [
+        ref[w].stat("runtime_s") / adm[w].stat("runtime_s")
+        for w in adm
+        if w in ref and ref[w].stat("runtime_s") and adm[w].stat("runtime_s")
+    ]
     limited = [w for w in ref if ref[w].doc.get("status") == "limit"]
     note = f" ({len(limited)} reference runs hit the time limit: lower bounds)" if limited else ""
-    row("default ≥ 30× faster than reference engine + paper heuristic", f"min {min(speedups, default=math.nan):.0f}×{note}",
-        bool(speedups) and min(speedups) >= 30)
+    row(
+        "default ≥ 30× faster than reference engine + paper heuristic",
+        f"min {min(speedups, default=math.nan):.0f}×{note}",
+        bool(speedups) and min(speedups) >= 30,
+    )
     rss = max((r.stat("peak_rss_mb") or 0 for r in adm.values()), default=0)
     h0_rss = max((r.stat("peak_rss_mb") or 0 for r in h0.values()), default=0)
-    row("peak RSS of a whole `tlplan solve` process ≤ 1 GB (default)", f"max {rss:.0f} MB (h0: {h0_rss:.0f} MB)",
-        bool(adm) and rss <= 1024)
+    row(
+        "peak RSS of a whole `tlplan solve` process ≤ 1 GB (default)",
+        f"max {rss:.0f} MB (h0: {h0_rss:.0f} MB)",
+        bool(adm) and rss <= 1024,
+    )
     loads = [r.stat("load_s") for r in runs if r.graph == "synthetic" and r.stat("load_s") is not None][1:]
-    row("load time of the 378k DIMACS graph, cached ≤ 3 s", f"max {max(loads, default=math.nan):.2f} s",
-        bool(loads) and max(loads) <= 3)
+    row(
+        "load time of the 378k DIMACS graph, cached ≤ 3 s",
+        f"max {max(loads, default=math.nan):.2f} s",
+        bool(loads) and max(loads) <= 3,
+    )
     row("warm `tlplan solve problems/supermarket.yaml` ≤ 1 s wall", f"{warm_s:.2f} s", warm_s <= 1.0)
     return rows
 

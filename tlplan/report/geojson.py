@@ -24,8 +24,10 @@ def check_geographic(ts: TransitionSystem) -> None:
     """Raise :class:`GeoJSONError` unless the nodes have WGS84 latitude/longitude."""
     if ts.kind not in ("osm", "graphml") or ts.meta.get("crs") != "EPSG:4326":
         crs = ts.meta.get("crs", "unknown")
-        raise GeoJSONError(f"--geojson needs an OSM map or a GraphML graph in latitude/longitude; "
-                           f"this {ts.kind} environment has no geographic coordinates (crs: {crs})")
+        raise GeoJSONError(
+            f"--geojson needs an OSM map or a GraphML graph in latitude/longitude; "
+            f"this {ts.kind} environment has no geographic coordinates (crs: {crs})"
+        )
 
 
 def lon_lat(ts: TransitionSystem, i: int) -> list[float]:
@@ -49,8 +51,9 @@ def trajectory_indices(ts, doc: dict) -> list[int]:
         try:
             indices.append(ts.index_of(key))
         except (KeyError, TypeError):
-            raise SolutionError(f"trajectory[{i}]: node {node!r} is not in the environment "
-                                "(is the plan for this problem?)") from None
+            raise SolutionError(
+                f"trajectory[{i}]: node {node!r} is not in the environment (is the plan for this problem?)"
+            ) from None
     return indices
 
 
@@ -78,13 +81,22 @@ def feature_collection(planning, doc: dict) -> dict:
     steps = trajectory_indices(ts, doc)
     features = []
     if len(steps) >= 2:
-        features.append(_feature("LineString", [lon_lat(ts, i) for i in steps], kind="trajectory",
-                                 problem=doc.get("problem"), status=doc.get("status"),
-                                 heuristic=doc.get("heuristic"), cost=doc.get("cost")))
+        features.append(
+            _feature(
+                "LineString",
+                [lon_lat(ts, i) for i in steps],
+                kind="trajectory",
+                problem=doc.get("problem"),
+                status=doc.get("status"),
+                heuristic=doc.get("heuristic"),
+                cost=doc.get("cost"),
+            )
+        )
     features.append(_feature("Point", lon_lat(ts, ts.start), kind="start", node=json_key(ts.keys[ts.start])))
     for i, props in sorted(_labelled_nodes(ts).items()):
-        features.append(_feature("Point", lon_lat(ts, i), kind="label", node=json_key(ts.keys[i]),
-                                 propositions=sorted(props)))
+        features.append(
+            _feature("Point", lon_lat(ts, i), kind="label", node=json_key(ts.keys[i]), propositions=sorted(props))
+        )
     for relaxation, i in zip(doc.get("relaxations") or [], relaxation_indices(doc, steps)):
         features.append(_feature("Point", lon_lat(ts, i), kind="relaxation", **relaxation))
     return {"type": "FeatureCollection", "features": features}
@@ -110,5 +122,4 @@ def _labelled_nodes(ts: TransitionSystem) -> dict[int, set[str]]:
 
 
 def _feature(geometry: str, coordinates: list, **properties) -> dict:
-    return {"type": "Feature", "geometry": {"type": geometry, "coordinates": coordinates},
-            "properties": properties}
+    return {"type": "Feature", "geometry": {"type": geometry, "coordinates": coordinates}, "properties": properties}

@@ -60,13 +60,15 @@ def plot_sweep(rows: list[dict], path: str | Path, title: str) -> None:
     fig, axes = _panels(title, "γ")
     gammas = [r["gamma"] for r in swept]
     for ax, (key, _label) in zip(axes, PANELS):
-        ax.plot(gammas, [r[key] for r in swept], marker="." if len(swept) < 80 else None,
-                color="tab:blue", label="γ·d_min")
+        ax.plot(
+            gammas, [r[key] for r in swept], marker="." if len(swept) < 80 else None, color="tab:blue", label="γ·d_min"
+        )
         ax.axhline(reference[key], color="tab:red", linestyle="--", label="h0")
     j0 = reference["cost"]
     if j0:
-        axes[0].secondary_yaxis("right", functions=(lambda j: j / j0 - 1, lambda d: (d + 1) * j0)
-                                ).set_ylabel("Δ = (J − J_h0) / J_h0")
+        axes[0].secondary_yaxis("right", functions=(lambda j: j / j0 - 1, lambda d: (d + 1) * j0)).set_ylabel(
+            "Δ = (J − J_h0) / J_h0"
+        )
     axes[0].legend(loc="best")
     save_png(fig, path)
 
@@ -110,8 +112,10 @@ def plot_solution(planning, doc: dict, path: str | Path) -> None:
     _draw_relaxations(ax, doc, xy, steps)
     cost = doc.get("cost") or {}
     gamma = f", γ={doc['gamma']:g}" if doc.get("gamma") is not None else ""
-    ax.set_title(f"{doc.get('problem', '')}: {doc.get('heuristic', '')}{gamma}, "
-                 f"J = {cost.get('total', float('nan')):g}", fontsize=10)
+    ax.set_title(
+        f"{doc.get('problem', '')}: {doc.get('heuristic', '')}{gamma}, J = {cost.get('total', float('nan')):g}",
+        fontsize=10,
+    )
     ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1), fontsize=8, borderaxespad=0)
     save_png(fig, path)
 
@@ -160,14 +164,38 @@ def _draw_labels(ax, ts, xy: np.ndarray, s: float) -> None:
     for i, prop in enumerate(sorted(ts.labels)):
         nodes = ts.labels[prop]
         if len(nodes):
-            ax.scatter(xy[nodes, 0], xy[nodes, 1], marker="s", s=s, color=colours(i % colours.N),
-                       edgecolor="black", linewidth=0.5, zorder=3, label=prop)
+            ax.scatter(
+                xy[nodes, 0],
+                xy[nodes, 1],
+                marker="s",
+                s=s,
+                color=colours(i % colours.N),
+                edgecolor="black",
+                linewidth=0.5,
+                zorder=3,
+                label=prop,
+            )
 
 
 def _draw_relaxations(ax, doc: dict, xy: np.ndarray, steps: list[int]) -> None:
     for j, (relaxation, i) in enumerate(zip(doc.get("relaxations") or [], relaxation_indices(doc, steps))):
         x, y = xy[i]
-        ax.scatter(x, y, s=420, facecolor="none", edgecolor="tab:green", linewidth=2.5, zorder=5,
-                   label="relaxation" if j == 0 else None)
-        ax.annotate(f"{relaxation['rule']} (+{relaxation['cost']:g})", (x, y), xytext=(8, -12 - 10 * (j % 2)),
-                    textcoords="offset points", fontsize=8, color="darkgreen", zorder=7)
+        ax.scatter(
+            x,
+            y,
+            s=420,
+            facecolor="none",
+            edgecolor="tab:green",
+            linewidth=2.5,
+            zorder=5,
+            label="relaxation" if j == 0 else None,
+        )
+        ax.annotate(
+            f"{relaxation['rule']} (+{relaxation['cost']:g})",
+            (x, y),
+            xytext=(8, -12 - 10 * (j % 2)),
+            textcoords="offset points",
+            fontsize=8,
+            color="darkgreen",
+            zorder=7,
+        )

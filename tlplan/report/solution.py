@@ -83,8 +83,9 @@ def describe_path(planning, result: SearchResult) -> dict:
     }
 
 
-def solution_document(planning, result: SearchResult, heuristic: str, engine: str,
-                      gamma: float | None, peak_rss_mb: float | None = None) -> dict:
+def solution_document(
+    planning, result: SearchResult, heuristic: str, engine: str, gamma: float | None, peak_rss_mb: float | None = None
+) -> dict:
     """The whole JSON document of one ``tlplan solve`` run."""
     status = _status(result)
     doc: dict[str, Any] = {

@@ -14,8 +14,8 @@ import dataclasses
 import io
 import math
 import re
+from collections.abc import Callable, Iterable
 from pathlib import Path
-from typing import Callable, Iterable
 
 from tlplan.errors import TlplanError
 from tlplan.planner import Planning, build, run_search
@@ -118,8 +118,9 @@ def relative_error(cost: float | None, reference: float | None) -> float | None:
     return (cost - reference) / reference
 
 
-def sweep_gamma(planning: Planning, gammas: Iterable[float], engine: str = "kernel",
-                progress: Progress | None = None) -> list[dict]:
+def sweep_gamma(
+    planning: Planning, gammas: Iterable[float], engine: str = "kernel", progress: Progress | None = None
+) -> list[dict]:
     """The h0 row, then one paper-heuristic row per gamma, all on one built problem.
 
     An infeasible problem gives the h0 row alone (every heuristic would agree).
@@ -160,8 +161,14 @@ def vary_problem(problem: Problem, seed: int | None = None, side: int | None = N
     return dataclasses.replace(problem, environment=env)
 
 
-def study(problem: Problem, variants: dict[str, list], gamma: float, engine: str = "kernel",
-          cache_dir: Path | None = None, progress: Progress | None = None) -> list[dict]:
+def study(
+    problem: Problem,
+    variants: dict[str, list],
+    gamma: float,
+    engine: str = "kernel",
+    cache_dir: Path | None = None,
+    progress: Progress | None = None,
+) -> list[dict]:
     """h0 and the paper heuristic (at ``gamma``) on variants of one problem (Fig. 6).
 
     Parameters
@@ -177,7 +184,7 @@ def study(problem: Problem, variants: dict[str, list], gamma: float, engine: str
         (the seed or side) and ``states`` (the environment's node count).
     """
     progress = progress or (lambda _msg: None)
-    (key, values), = variants.items()
+    ((key, values),) = variants.items()
     rows = []
     for value in values:
         planning = build(vary_problem(problem, **{key: value}), cache_dir)
@@ -207,8 +214,15 @@ def rows_table(rows: list[dict], title: str):
     from rich.table import Table
 
     table = Table(title=title, title_justify="left")
-    columns = [k for k in ("variant", "states") if k in rows[0]] + ["heuristic", "gamma", "cost", "rel_error",
-                                                                   "expanded", "pushed", "runtime_s"]
+    columns = [k for k in ("variant", "states") if k in rows[0]] + [
+        "heuristic",
+        "gamma",
+        "cost",
+        "rel_error",
+        "expanded",
+        "pushed",
+        "runtime_s",
+    ]
     headers = {"cost": "J", "rel_error": "Δ", "runtime_s": "time (s)"}
     for key in columns:
         table.add_column(headers.get(key, key), justify="left" if key == "heuristic" else "right")

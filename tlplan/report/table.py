@@ -16,14 +16,17 @@ def print_summary(doc: dict, console: Console | None = None) -> None:
     table.add_row("status", doc["status"] + (f" ({doc['limit']})" if doc.get("limit") else ""))
     if doc["cost"] is not None:
         cost = doc["cost"]
-        table.add_row("cost", f"{cost['total']:.6g} = travel {cost['travel']:.6g} + "
-                              f"{doc['lambda']:g} x penalty {cost['penalty']:.6g}")
+        table.add_row(
+            "cost",
+            f"{cost['total']:.6g} = travel {cost['travel']:.6g} + {doc['lambda']:g} x penalty {cost['penalty']:.6g}",
+        )
         table.add_row("steps", str(len(doc["trajectory"])))
     for r in doc["relaxations"]:
         table.add_row("relaxed", f"step {r['step']} at {r['node']}: {r['rule']} (+{r['cost']:g})")
     heuristic = doc["heuristic"] + (f" (gamma={doc['gamma']:g})" if doc.get("gamma") is not None else "")
-    table.add_row("search", f"{heuristic}, {doc['engine']}: {stats['expanded']:,} expanded, "
-                            f"{stats['pushed']:,} pushed")
-    table.add_row("time", f"search {stats['runtime_s']:.3f} s (precompute {stats['precompute_s']:.3f} s), "
-                          f"load {stats['load_s']:.3f} s")
+    table.add_row("search", f"{heuristic}, {doc['engine']}: {stats['expanded']:,} expanded, {stats['pushed']:,} pushed")
+    table.add_row(
+        "time",
+        f"search {stats['runtime_s']:.3f} s (precompute {stats['precompute_s']:.3f} s), load {stats['load_s']:.3f} s",
+    )
     console.print(table)

@@ -11,7 +11,7 @@ from tlplan.search import jitcache
 jitcache.configure()  # before numba is imported by the modules below
 
 import time  # noqa: E402
-from typing import Callable  # noqa: E402
+from collections.abc import Callable  # noqa: E402
 
 import numpy as np  # noqa: E402
 
@@ -88,8 +88,9 @@ def solve(
     return result
 
 
-def _heuristic(task: ProductTask, heuristic: str | HeuristicTable, gamma: float | None,
-               d_min: np.ndarray | None) -> HeuristicTable:
+def _heuristic(
+    task: ProductTask, heuristic: str | HeuristicTable, gamma: float | None, d_min: np.ndarray | None
+) -> HeuristicTable:
     if isinstance(heuristic, HeuristicTable):
         return heuristic
     if heuristic == "paper":

@@ -118,8 +118,7 @@ def distances_to_sets(ts: TransitionSystem, node_sets: list[np.ndarray]) -> np.n
     One multi-source Dijkstra per set on the reversed TS (distance *to* a set =
     distance *from* it with every arc turned round), spread over the cores.
     """
-    reverse = Graph(*_transpose(ts.indptr.astype(np.int64), ts.indices.astype(np.int64),
-                                ts.weights.astype(np.float64)))
+    reverse = Graph(*_transpose(ts.indptr.astype(np.int64), ts.indices.astype(np.int64), ts.weights.astype(np.float64)))
     D = np.empty((len(node_sets), ts.n_nodes))
 
     def fill(i: int) -> None:

@@ -12,7 +12,8 @@ from __future__ import annotations
 
 import time
 from collections import deque
-from typing import TYPE_CHECKING, Iterable
+from collections.abc import Iterable
+from typing import TYPE_CHECKING
 
 from tlplan.search.heuristics.table import HeuristicTable
 from tlplan.search.limits import BUDGET, EXHAUSTED, Limits, LimitWatch, run_in_chunks
@@ -68,8 +69,9 @@ class _Builder:
         return EXHAUSTED if not self.frontier else BUDGET
 
 
-def build_product(task: ProductTask, roots: Iterable[tuple[int, int]] | None = None,
-                  watch: LimitWatch | None = None) -> tuple[nx.DiGraph, str | None]:
+def build_product(
+    task: ProductTask, roots: Iterable[tuple[int, int]] | None = None, watch: LimitWatch | None = None
+) -> tuple[nx.DiGraph, str | None]:
     """The product reachable from ``roots`` (default: the virtual source), with the sink.
 
     Arcs carry ``weight`` (the move's cost), ``edge`` (PA edge id) and ``eps``;
@@ -96,8 +98,9 @@ def search(task: ProductTask, h: HeuristicTable, watch: LimitWatch) -> SearchRes
         if SINK in graph and nx.has_path(graph, SOURCE, SINK):
             cost, nodes = nx.single_source_dijkstra(graph, SOURCE, SINK)
             result.status, result.cost = "found", cost
-            result.path = [Step(v[0], v[1], graph[u][v]["edge"], graph[u][v]["eps"])
-                           for u, v in zip(nodes[:-2], nodes[1:-1])]
+            result.path = [
+                Step(v[0], v[1], graph[u][v]["edge"], graph[u][v]["eps"]) for u, v in zip(nodes[:-2], nodes[1:-1])
+            ]
     result.runtime_s = time.perf_counter() - t0
     result.extra.update(optimal=True, solution_space={"nodes": states, "edges": graph.number_of_edges()})
     return result

@@ -163,9 +163,21 @@ def problem_arrays(task: ProductTask) -> tuple:
     """The task's arrays with the fixed dtypes the kernel is compiled for (one specialisation)."""
     ts, t = task.ts, task.tables
     i64, i32, f64 = np.int64, np.int32, np.float64
-    arrays = [(ts.indptr, i64), (ts.indices, i32), (ts.weights, f64), (task.node_letter, i32),
-              (t.step_indptr, i64), (t.step_dst, i32), (t.step_weight, f64), (t.step_edge, i32),
-              (t.eps_indptr, i64), (t.eps_dst, i32), (t.eps_weight, f64), (t.eps_edge, i32), (t.accepting, np.bool_)]
+    arrays = [
+        (ts.indptr, i64),
+        (ts.indices, i32),
+        (ts.weights, f64),
+        (task.node_letter, i32),
+        (t.step_indptr, i64),
+        (t.step_dst, i32),
+        (t.step_weight, f64),
+        (t.step_edge, i32),
+        (t.eps_indptr, i64),
+        (t.eps_dst, i32),
+        (t.eps_weight, f64),
+        (t.eps_edge, i32),
+        (t.accepting, np.bool_),
+    ]
     return tuple(np.ascontiguousarray(a, dtype=d) for a, d in arrays)
 
 
@@ -178,18 +190,29 @@ def _sizes(task: ProductTask) -> np.ndarray:
 
 def _heuristic_arrays(h: HeuristicTable) -> tuple:
     c0, row_indptr, row_target, row_const, D = h.arrays()
-    return (np.ascontiguousarray(c0, dtype=np.float64), np.ascontiguousarray(row_indptr, dtype=np.int64),
-            np.ascontiguousarray(row_target, dtype=np.int64), np.ascontiguousarray(row_const, dtype=np.float64),
-            np.ascontiguousarray(D, dtype=np.float64))
+    return (
+        np.ascontiguousarray(c0, dtype=np.float64),
+        np.ascontiguousarray(row_indptr, dtype=np.int64),
+        np.ascontiguousarray(row_target, dtype=np.int64),
+        np.ascontiguousarray(row_const, dtype=np.float64),
+        np.ascontiguousarray(D, dtype=np.float64),
+    )
 
 
 def _new_store(capacity: int) -> tuple:
-    return (np.full(2 * capacity, -1, dtype=np.int64), np.empty(capacity, dtype=np.int64),
-            np.empty(capacity, dtype=np.float64), np.empty(capacity, dtype=np.int64),
-            np.empty(capacity, dtype=np.int32), np.empty(capacity, dtype=np.uint8),
-            np.empty(capacity, dtype=np.float64), np.empty(capacity, dtype=np.float64),
-            np.empty(capacity, dtype=np.int64), np.empty(capacity, dtype=np.int64),
-            np.zeros(7, dtype=np.int64))
+    return (
+        np.full(2 * capacity, -1, dtype=np.int64),
+        np.empty(capacity, dtype=np.int64),
+        np.empty(capacity, dtype=np.float64),
+        np.empty(capacity, dtype=np.int64),
+        np.empty(capacity, dtype=np.int32),
+        np.empty(capacity, dtype=np.uint8),
+        np.empty(capacity, dtype=np.float64),
+        np.empty(capacity, dtype=np.float64),
+        np.empty(capacity, dtype=np.int64),
+        np.empty(capacity, dtype=np.int64),
+        np.zeros(7, dtype=np.int64),
+    )
 
 
 def _path(store: tuple, n_states: int) -> list[Step]:
@@ -231,12 +254,21 @@ def search(task: ProductTask, h: HeuristicTable, watch: LimitWatch) -> SearchRes
 
     code, limit = run_in_chunks(step, progress, watch, CHUNK)
     cnt = store[10]
-    result = SearchResult(status=STATUS[code],
-                          expanded=int(cnt[EXPANDED]), pushed=int(cnt[PUSHED]), limit=limit,
-                          runtime_s=time.perf_counter() - t0)
+    result = SearchResult(
+        status=STATUS[code],
+        expanded=int(cnt[EXPANDED]),
+        pushed=int(cnt[PUSHED]),
+        limit=limit,
+        runtime_s=time.perf_counter() - t0,
+    )
     if code == FOUND:
         result.path = _path(store, task.n_states)
         result.cost = float(store[2][cnt[GOAL]])
-    result.extra.update(optimal=h.admissible, reopened=int(cnt[REOPENED]), states_stored=int(cnt[N_ENT]),
-                        memory_mb=progress()[1] / 1e6, jit_s=jit_s)
+    result.extra.update(
+        optimal=h.admissible,
+        reopened=int(cnt[REOPENED]),
+        states_stored=int(cnt[N_ENT]),
+        memory_mb=progress()[1] / 1e6,
+        jit_s=jit_s,
+    )
     return result

@@ -3,11 +3,10 @@
 from __future__ import annotations
 
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Callable
 
 import psutil
-
 
 #: What one chunk of search reports (the kernel returns the same codes).
 BUDGET, FOUND, EXHAUSTED = 0, 1, 2
@@ -71,8 +70,9 @@ class LimitWatch:
         return None
 
 
-def run_in_chunks(step: Callable[[int], int], progress: Callable[[], tuple[int, int]],
-                  watch: LimitWatch, chunk: int) -> tuple[int, str | None]:
+def run_in_chunks(
+    step: Callable[[int], int], progress: Callable[[], tuple[int, int]], watch: LimitWatch, chunk: int
+) -> tuple[int, str | None]:
     """Call ``step(budget)`` until it finds a goal, runs dry, or a limit is reached.
 
     ``step`` expands at most ``budget`` states and returns :data:`FOUND`,

@@ -88,9 +88,9 @@ def search(task: ProductTask, h: HeuristicTable, watch: LimitWatch) -> SearchRes
     t0 = time.perf_counter()
     run = _Alg1(task, h)
     code, limit = run_in_chunks(run.step, lambda: (run.expanded, 0), watch, CHUNK)
-    result = SearchResult(status=STATUS[code],
-                          expanded=run.expanded, pushed=run.pushed, limit=limit,
-                          runtime_s=time.perf_counter() - t0)
+    result = SearchResult(
+        status=STATUS[code], expanded=run.expanded, pushed=run.pushed, limit=limit, runtime_s=time.perf_counter() - t0
+    )
     if code == FOUND:
         result.path, result.cost = run.path(), run.goal[4]
     result.extra["optimal"] = h.admissible and h.consistent

@@ -73,8 +73,15 @@ def build(task: ProductTask) -> HeuristicTable:
     E = _epsilon_closure(tables, eps_moves, lam)
     c0, row_indptr, row_target, row_const = _rows(tables, moves, H, E, targets.row, lam)
     return HeuristicTable(
-        name="admissible", c0=c0, row_indptr=row_indptr, row_target=row_target, row_const=row_const, D=D,
-        admissible=True, consistent=True, precompute_s=time.perf_counter() - t0,
+        name="admissible",
+        c0=c0,
+        row_indptr=row_indptr,
+        row_target=row_target,
+        row_const=row_const,
+        D=D,
+        admissible=True,
+        consistent=True,
+        precompute_s=time.perf_counter() - t0,
         extra={"targets": len(targets.row), "distance_arrays": len(D), "rows": len(row_target), "jit_s": jit_s},
     )
 
@@ -105,7 +112,7 @@ def _targets(node_letter: np.ndarray, needed: np.ndarray, n_letters: int) -> _Ta
             arrays += len(members[c]) - 1
     letter, nodes, first, count = [], [], np.zeros(n_letters, dtype=np.int64), np.zeros(n_letters, dtype=np.int64)
     for c in sorted(members):
-        groups = [members[c][i:i + 1] for i in range(len(members[c]))] if c in split else [members[c]]
+        groups = [members[c][i : i + 1] for i in range(len(members[c]))] if c in split else [members[c]]
         first[c], count[c] = len(letter), len(groups)
         letter += [c] * len(groups)
         nodes += groups
@@ -143,8 +150,9 @@ def _abstract_cost_to_go(tables: LetterTables, letter: _Moves, eps: _Moves, M: n
     p = np.arange(L, dtype=np.int64)
     tails = np.concatenate([(letter.src[:, None] * L + p).ravel(), (eps.src[:, None] * L + p).ravel()])
     heads = np.concatenate([np.repeat(letter.dst * L + letter.letter, L), (eps.dst[:, None] * L + p).ravel()])
-    cost = np.concatenate([(M[:, letter.letter].T + lam * letter.weight[:, None]).ravel(),
-                           np.repeat(lam * eps.weight, L)])
+    cost = np.concatenate(
+        [(M[:, letter.letter].T + lam * letter.weight[:, None]).ravel(), np.repeat(lam * eps.weight, L)]
+    )
     finite = np.isfinite(cost)
     reverse = arcs_graph(tables.n_states * L, heads[finite], tails[finite], cost[finite])
     goals = (np.flatnonzero(tables.accepting)[:, None] * L + p).ravel()

@@ -43,8 +43,13 @@ def build(task: ProductTask, gamma: float | None = None, d_min: np.ndarray | Non
     c0 = np.full_like(d, np.inf)
     np.multiply(gamma, d, out=c0, where=np.isfinite(d))
     return HeuristicTable.constant(
-        "paper", c0, task.ts.n_nodes, admissible=gamma == 0, consistent=gamma == 0,
-        precompute_s=time.perf_counter() - t0, extra={"gamma": gamma},
+        "paper",
+        c0,
+        task.ts.n_nodes,
+        admissible=gamma == 0,
+        consistent=gamma == 0,
+        precompute_s=time.perf_counter() - t0,
+        extra={"gamma": gamma},
     )
 
 
@@ -54,7 +59,9 @@ def d_min_from_tables(tables: LetterTables) -> np.ndarray:
     from scipy.sparse.csgraph import dijkstra
 
     rows = np.repeat(np.arange(tables.n_states * tables.n_letters), np.diff(tables.step_indptr))
-    tails = np.concatenate([rows // max(tables.n_letters, 1), np.repeat(np.arange(tables.n_states), np.diff(tables.eps_indptr))])
+    tails = np.concatenate(
+        [rows // max(tables.n_letters, 1), np.repeat(np.arange(tables.n_states), np.diff(tables.eps_indptr))]
+    )
     heads = np.concatenate([tables.step_dst, tables.eps_dst]).astype(np.int64)
     # Reversed graph, unit lengths: BFS from the accepting states.
     graph = csr_matrix((np.ones(len(tails)), (heads, tails)), shape=(tables.n_states,) * 2)

@@ -45,8 +45,17 @@ class HeuristicTable:
     extra: dict = field(default_factory=dict)
 
     @classmethod
-    def constant(cls, name: str, c0: np.ndarray, n_nodes: int, *, admissible: bool, consistent: bool,
-                 precompute_s: float = 0.0, extra: dict | None = None) -> HeuristicTable:
+    def constant(
+        cls,
+        name: str,
+        c0: np.ndarray,
+        n_nodes: int,
+        *,
+        admissible: bool,
+        consistent: bool,
+        precompute_s: float = 0.0,
+        extra: dict | None = None,
+    ) -> HeuristicTable:
         """A heuristic that depends on the PA state only: ``h(x, q) = c0[q]``."""
         return cls(
             name=name,
