@@ -104,3 +104,55 @@ def test_second_load_comes_from_the_cache(tiny, monkeypatch):
     (tiny / "g.gr").write_text(GR.replace("a 3 4 1", "a 3 4 2"))  # new content, new entry
     assert load_environment(spec, tiny, tiny / "cache").neighbours(2)[1].tolist() == [2.0]
     assert len(calls) == 2
+
+
+INTEGER_GR = GR.replace("2.5", "3")
+
+
+@pytest.mark.parametrize(
+    "variant",
+    [
+        INTEGER_GR,  # canonical: the compiled scanner
+        INTEGER_GR.replace("\n", "\r\n"),  # Windows line ends, still canonical
+        INTEGER_GR.replace("a 3 4 1\n", "a 3 4 1\nc a comment among the arcs\n\n"),  # the general reader
+        INTEGER_GR.replace("a 1 2 5", "a  1\t2 5  "),  # blanks of any width
+    ],
+)
+def test_every_layout_reads_the_same_graph(tmp_path, variant):
+    (tmp_path / "canonical.gr").write_text(INTEGER_GR)
+    (tmp_path / "variant.gr").write_bytes(variant.encode())
+    want, got = read_dimacs(tmp_path / "canonical.gr"), read_dimacs(tmp_path / "variant.gr")
+    for name in ("indptr", "indices", "weights"):
+        assert np.array_equal(getattr(want, name), getattr(got, name))
+
+
+def test_scanner_agrees_with_the_general_reader(tmp_path):
+    ts = road_network(300, 800, seed=5)
+    write_dimacs(ts, tmp_path / "r.gr", tmp_path / "r.co")
+    fast = dimacs._read_table(tmp_path / "r.gr", dimacs._PROBLEM_GR, "p sp", b"a", (2, 1))
+    general = dimacs._read_table_general(tmp_path / "r.gr", dimacs._PROBLEM_GR, "p sp", (2, 1))
+    assert fast[0] == general[0] == (300, 800)
+    assert np.array_equal(fast[1], general[1]) and np.array_equal(fast[2], general[2])
+    assert fast[1].dtype == np.int32
+
+
+@pytest.mark.parametrize(
+    ("text", "message"),
+    [
+        (INTEGER_GR.replace("a 3 4 1", "a 3 0 1"), "node ids must be integers in 1..4"),
+        (INTEGER_GR.replace("p sp 4 6", "p sp 4 5"), "declares 5 arcs, the file has 6"),
+        (INTEGER_GR.replace("p sp 4 6", "p sp 4 400000000"), "declares 400000000 arcs, the file has 6"),
+        (INTEGER_GR.replace("a 4 1 7\n", ""), "declares 6 arcs, the file has 5"),
+        ("", "no problem line"),
+    ],
+)
+def test_corrupt_canonical_files(tmp_path, text, message):
+    (tmp_path / "bad.gr").write_text(text)
+    with pytest.raises(EnvironmentLoadError, match=message):
+        read_dimacs(tmp_path / "bad.gr")
+
+
+def test_coordinates_with_a_missing_node(tiny):
+    (tiny / "bad.co").write_text(CO.replace("v 4 40 -4\n", ""))
+    with pytest.raises(EnvironmentLoadError, match="one 'v' line"):
+        read_dimacs(tiny / "g.gr", tiny / "bad.co")

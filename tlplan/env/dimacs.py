@@ -2,13 +2,22 @@
 
 ``X.gr``: ``c`` comment lines, one ``p sp n m`` problem line and ``m`` arc lines
 ``a u v w`` (1-based node ids).  ``X.co``: ``p aux sp co n`` and ``v id x y``
-lines.  Parsing goes through :func:`numpy.loadtxt`'s C reader, which skips the
-``c``/``p`` lines as comments; a million arcs take about half a second.
+lines.
+
+Reading runs at about disk speed: the file is memory-mapped, the header (the
+``c``/``p`` lines before the first data line) is matched by a regular
+expression, the data lines are counted and checked against the problem line
+*before* anything of their size is allocated, and a compiled scanner
+(:mod:`tlplan.env.dimacs_lines`) reads the integer lines straight into the
+arrays.  A file of any other shape -- comments between the arcs, blank lines,
+non-integer lengths, stray words -- is read by the general
+:func:`numpy.loadtxt` path instead, which reports what is wrong.
 """
 
 from __future__ import annotations
 
 import io
+import mmap
 import re
 from pathlib import Path
 
@@ -21,6 +30,8 @@ from tlplan.errors import EnvironmentLoadError
 
 _PROBLEM_GR = re.compile(rb"^p\s+sp\s+(\d+)\s+(\d+)\s*$", re.M)
 _PROBLEM_CO = re.compile(rb"^p\s+aux\s+sp\s+co\s+(\d+)\s*$", re.M)
+#: Rows written at a time by :func:`write_dimacs`.
+_WRITE_ROWS = 1 << 20
 
 
 def read_dimacs(graph: Path, coordinates: Path | None = None) -> TransitionSystem:
@@ -45,17 +56,14 @@ def read_dimacs(graph: Path, coordinates: Path | None = None) -> TransitionSyste
         A missing or malformed file (the message names the file and the line
         kind at fault).
     """
-    data = _read(graph)
-    n, m = _problem_line(_PROBLEM_GR, data, graph, "p sp <nodes> <arcs>")
-    arcs = _numbers(data, graph, n_cols=3)
-    if len(arcs) != m:
-        raise EnvironmentLoadError(
-            f"{graph}: the problem line declares {m} arcs, the file has {len(arcs)} (truncated?)"
-        )
-    tails, heads = _ids(arcs[:, 0], n, graph), _ids(arcs[:, 1], n, graph)
-    if np.any(arcs[:, 2] < 0) or not np.all(np.isfinite(arcs[:, 2])):
+    (n, m), ids, lengths = _read_table(graph, _PROBLEM_GR, "p sp <nodes> <arcs>", b"a", (2, 1))
+    if len(ids) != m:
+        raise EnvironmentLoadError(f"{graph}: the problem line declares {m} arcs, the file has {len(ids)} (truncated?)")
+    lengths = lengths[:, 0]
+    if np.any(lengths < 0) or not np.all(np.isfinite(lengths)):
         raise EnvironmentLoadError(f"{graph}: arc lengths must be finite and >= 0")
-    indptr, indices, weights = csr_from_arcs(n, tails, heads, arcs[:, 2])
+    indptr, indices, weights = csr_from_arcs(n, ids[:, 0], ids[:, 1], lengths)
+    del ids, lengths
     pos = np.zeros((n, 2)) if coordinates is None else _read_coordinates(coordinates, n)
     meta = {"source": str(graph), "crs": "dimacs"}
     if coordinates is not None:
@@ -67,11 +75,12 @@ def write_dimacs(ts: TransitionSystem, graph: Path, coordinates: Path | None = N
     """Write ``ts`` as a ``.gr`` file (node ``i`` gets id ``i + 1``) and optionally a ``.co`` file.
 
     Lengths that are all integers are written as integers, as DIMACS files
-    usually are; otherwise with full float precision.
+    usually are; otherwise with full float precision.  Rows are formatted a
+    million at a time, so memory stays flat for graphs of any size.
     """
-    tails = np.repeat(np.arange(1, ts.n_nodes + 1), np.diff(ts.indptr))
-    heads = ts.indices.astype(np.int64) + 1
     header = "".join(f"c {line}\n" for line in comment.splitlines())
+    tails = np.repeat(np.arange(1, ts.n_nodes + 1, dtype=np.int64), np.diff(ts.indptr))
+    heads = np.asarray(ts.indices, dtype=np.int64) + 1
     _write_lines(graph, header + f"p sp {ts.n_nodes} {ts.n_arcs}\n", "a", [tails, heads, ts.weights])
     if coordinates is not None:
         ids = np.arange(1, ts.n_nodes + 1)
@@ -79,17 +88,107 @@ def write_dimacs(ts: TransitionSystem, graph: Path, coordinates: Path | None = N
 
 
 def _write_lines(file: Path, header: str, tag: str, columns: list[np.ndarray]) -> None:
-    fields = [_format_column(col) for col in columns]
+    integral = [_integral(col) for col in columns]
+    line = " ".join([tag] + ["{}" if i else "{!r}" for i in integral]) + "\n"
     with open(file, "w", encoding="ascii") as out:
         out.write(header)
-        out.writelines(f"{tag} {' '.join(row)}\n" for row in zip(*fields))
+        for lo in range(0, len(columns[0]), _WRITE_ROWS):
+            rows = [_as_written(col[lo : lo + _WRITE_ROWS], i) for col, i in zip(columns, integral)]
+            out.write("".join(map(line.format, *rows)))
 
 
-def _format_column(values: np.ndarray) -> list[str]:
+def _integral(values: np.ndarray) -> bool:
     values = np.asarray(values)
-    if values.dtype.kind in "iu" or np.all(values == np.round(values)):
-        return [str(v) for v in values.astype(np.int64).tolist()]
-    return [repr(v) for v in values.tolist()]
+    return values.dtype.kind in "iu" or bool(np.all(values == np.round(values)))
+
+
+def _as_written(values: np.ndarray, integral: bool) -> list:
+    return np.asarray(values).astype(np.int64 if integral else np.float64).tolist()
+
+
+def _read_table(
+    file: Path, pattern: re.Pattern, form: str, tag: bytes, shape: tuple[int, int]
+) -> tuple[tuple[int, ...], np.ndarray, np.ndarray]:
+    """The problem line's numbers and the ``tag`` lines' columns: ``shape = (id columns, value columns)``.
+
+    Returns ``(numbers, ids, values)``: ``ids`` 0-based (int32 where the node
+    count allows), checked to lie in ``0 .. n-1`` (``n`` is the problem line's
+    first number); ``values`` float64.
+    """
+    with _mapped(file) as data:
+        first = data.find(b"\n" + tag)
+        body = 0 if data[:1] == tag else (first + 1 if first >= 0 else len(data))
+        match = pattern.search(data, 0, body)
+        if match is None:  # no problem line in the header: let the general reader say what is wrong
+            return _read_table_general(file, pattern, form, shape)
+        numbers = tuple(int(g) for g in match.groups())
+        n = numbers[0]
+        lines = _compiled()
+        buf = np.frombuffer(data, dtype=np.uint8)
+        # Rows are counted before anything their size is allocated; more lines than the
+        # problem line declares (comments among them, or too many) go to the general reader.
+        rows = lines.count_lines(buf, body)
+        if rows > numbers[-1]:
+            del buf
+            return _read_table_general(file, pattern, form, shape)
+        ids = np.empty((rows, shape[0]), dtype=np.int32 if n < 2**31 else np.int64)
+        values = np.empty((rows, shape[1]))
+        done = lines.parse_rows(buf, body, tag[0], ids, values)
+        del buf  # the map cannot close while an array views it
+        if done != rows:
+            return _read_table_general(file, pattern, form, shape)
+    if rows and (ids.min() < 0 or ids.max() >= n):
+        raise EnvironmentLoadError(f"{file}: node ids must be integers in 1..{n}")
+    return numbers, ids, values
+
+
+def _compiled():
+    """The compiled line reader, imported once numba's cache location is set."""
+    from tlplan.search import jitcache
+
+    jitcache.configure()
+    from tlplan.env import dimacs_lines
+
+    return dimacs_lines
+
+
+class _mapped:
+    """``with _mapped(file) as data``: the file's bytes, memory-mapped (``b""`` when empty)."""
+
+    def __init__(self, file: Path):
+        self.file = file
+
+    def __enter__(self):
+        try:
+            self._handle = open(self.file, "rb")
+        except OSError as exc:
+            raise EnvironmentLoadError(f"{self.file}: cannot read ({exc.strerror or exc})") from exc
+        try:
+            self._map = mmap.mmap(self._handle.fileno(), 0, access=mmap.ACCESS_READ)
+        except ValueError:  # an empty file cannot be mapped
+            self._map = None
+        except OSError as exc:
+            self._handle.close()
+            raise EnvironmentLoadError(f"{self.file}: cannot read ({exc.strerror or exc})") from exc
+        return self._map if self._map is not None else b""
+
+    def __exit__(self, *exc_info):
+        if self._map is not None:
+            try:
+                self._map.close()
+            except BufferError:  # an error left an array viewing the map; it closes when collected
+                pass
+        self._handle.close()
+
+
+def _read_table_general(
+    file: Path, pattern: re.Pattern, form: str, shape: tuple[int, int]
+) -> tuple[tuple[int, ...], np.ndarray, np.ndarray]:
+    """:func:`_read_table` for files of any layout, through :func:`numpy.loadtxt` (slower)."""
+    data = _read(file)
+    numbers = _problem_line(pattern, data, file, form)
+    table = _numbers(data, file, n_cols=sum(shape))
+    return numbers, _ids(table[:, : shape[0]], numbers[0], file), table[:, shape[0] :]
 
 
 def _read(file: Path) -> bytes:
@@ -116,24 +215,26 @@ def _numbers(data: bytes, file: Path, n_cols: int) -> np.ndarray:
         raise EnvironmentLoadError(f"{file}: malformed line ({exc})") from exc
 
 
-def _ids(column: np.ndarray, n: int, file: Path) -> np.ndarray:
-    ids = column.astype(np.int64)
-    if len(ids) and (ids.min() < 1 or ids.max() > n or np.any(ids != column)):
+def _ids(columns: np.ndarray, n: int, file: Path) -> np.ndarray:
+    """0-based node ids from 1-based ``columns`` (integers in ``1..n``, else an error)."""
+    ids = columns.astype(np.int64)
+    if ids.size and (ids.min() < 1 or ids.max() > n or (columns.dtype.kind == "f" and np.any(ids != columns))):
         raise EnvironmentLoadError(f"{file}: node ids must be integers in 1..{n}")
-    return ids - 1
+    ids -= 1
+    return ids.astype(np.int32) if n < 2**31 else ids
 
 
 def _read_coordinates(file: Path, n: int) -> np.ndarray:
-    data = _read(file)
-    (n_co,) = _problem_line(_PROBLEM_CO, data, file, "p aux sp co <nodes>")
+    (n_co,), ids, xy = _read_table(file, _PROBLEM_CO, "p aux sp co <nodes>", b"v", (1, 2))
     if n_co != n:
         raise EnvironmentLoadError(f"{file}: has {n_co} nodes, the graph has {n}")
-    rows = _numbers(data, file, n_cols=3)
-    ids = _ids(rows[:, 0], n, file)
-    if len(np.unique(ids)) != n:
+    ids = ids[:, 0]
+    seen = np.zeros(n, dtype=bool)
+    seen[ids] = True
+    if len(ids) != n or not seen.all():  # n ids in 0..n-1, all present: each exactly once
         raise EnvironmentLoadError(f"{file}: expected one 'v' line for each of the {n} nodes")
     pos = np.empty((n, 2))
-    pos[ids] = rows[:, 1:]
+    pos[ids] = xy
     return pos
 
 

@@ -106,19 +106,23 @@ def csr_from_arcs(n: int, tails: np.ndarray, heads: np.ndarray, lengths: np.ndar
     dropping self-loops (the search adds zero-cost waiting itself).
 
     Returns ``(indptr, indices, weights)``; arcs of a node are sorted by head,
-    which makes expansion order, and so tie-breaking, deterministic.
+    which makes expansion order, and so tie-breaking, deterministic.  Arcs that
+    come sorted (as files written from a CSR do) are not sorted again.
     """
-    tails = np.asarray(tails, dtype=np.int64)
-    heads = np.asarray(heads, dtype=np.int64)
+    tails, heads = np.asarray(tails, dtype=np.int64), np.asarray(heads, dtype=np.int64)
     lengths = np.asarray(lengths, dtype=np.float64)
-    keep = tails != heads
-    tails, heads, lengths = tails[keep], heads[keep], lengths[keep]
-    order = np.lexsort((lengths, heads, tails))
-    tails, heads, lengths = tails[order], heads[order], lengths[order]
-    first = np.ones(len(tails), dtype=bool)
-    first[1:] = (tails[1:] != tails[:-1]) | (heads[1:] != heads[:-1])
-    tails, heads, lengths = tails[first], heads[first], lengths[first]
+    code = tails * n + heads  # one sort key: (tail, head)
+    if not (keep := tails != heads).all():
+        code, lengths = code[keep], lengths[keep]
+    del tails, heads, keep
+    if len(code) > 1 and np.any(code[1:] < code[:-1]):
+        order = np.argsort(code, kind="stable")
+        code, lengths = code[order], lengths[order]
+        del order
+    if len(code) > 1 and np.any(parallel := code[1:] == code[:-1]):
+        first = np.flatnonzero(np.concatenate([[True], ~parallel]))
+        code, lengths = code[first], np.minimum.reduceat(lengths, first)
+    tails, heads = np.divmod(code, n) if n else (code, code)
     indptr = np.zeros(n + 1, dtype=np.int64)
-    np.add.at(indptr, tails + 1, 1)
-    np.cumsum(indptr, out=indptr)
+    np.cumsum(np.bincount(tails, minlength=n), out=indptr[1:])
     return indptr, heads.astype(np.int32), lengths
