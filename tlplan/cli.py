@@ -416,5 +416,59 @@ def study_env_size(problem_file, sizes, gamma, engine, lam, csv_file, plot_file,
     )
 
 
+@main.command()
+@click.argument("campaign_file", type=click.Path(dir_okay=False, path_type=Path))
+@click.option(
+    "-o",
+    "--output",
+    type=click.Path(dir_okay=False, path_type=Path),
+    default=None,
+    help="Results file, .csv or .parquet: one row per cell, written as cells finish; a rerun skips recorded cells.",
+)
+@click.option("--json", "as_json", is_flag=True, help="Print the campaign's rows as JSON on stdout at the end.")
+@click.option(
+    "--workers",
+    type=click.IntRange(min=1),
+    default=None,
+    help="Worker processes of the local Dask cluster (default: one per core).",
+)
+@click.option(
+    "--scheduler",
+    metavar="tcp://HOST:PORT",
+    default=None,
+    help="Run on a running Dask cluster (see `dask scheduler`, `dask worker`) instead of a local one.",
+)
+@click.option("--retry-failed", is_flag=True, help="Run again the recorded cells whose status is error or limit.")
+@click.option(
+    "--time-limit", type=click.FloatRange(min=0), default=None, help="Search time limit of every cell, seconds."
+)
+@cache_option
+@click.option("-q", "--quiet", is_flag=True, help="No progress bar, summary or warnings on stderr.")
+@user_errors
+def batch(campaign_file, output, as_json, workers, scheduler, retry_failed, time_limit, cache_dir, quiet):
+    """Run the cells of CAMPAIGN_FILE (problems x heuristics x gammas x lambdas x seeds) on Dask.
+
+    Exit 0 when every cell ran (whatever its plan's status), 1 when some cell
+    failed (its row has status error and the message), 2 for a bad campaign.
+    """
+    from tlplan.commands import batch_command
+
+    if workers is not None and scheduler is not None:
+        raise click.UsageError("--workers is for the local cluster; a --scheduler has its own workers")
+    sys.exit(
+        batch_command(
+            campaign_file,
+            output=output,
+            as_json=as_json,
+            workers=workers,
+            scheduler=scheduler,
+            retry_failed=retry_failed,
+            time_limit=time_limit,
+            cache_dir=cache_dir,
+            quiet=quiet,
+        )
+    )
+
+
 if __name__ == "__main__":
     main()

@@ -224,3 +224,95 @@ def study_command(
 
         plot_study(rows, plot_file, title, xlabel, logx=kind == "env-size")
     return study_status(rows)
+
+
+def batch_command(
+    campaign_file: Path,
+    *,
+    output: Path | None,
+    as_json: bool,
+    workers: int | None,
+    scheduler: str | None,
+    retry_failed: bool,
+    time_limit: float | None,
+    cache_dir: Path | None,
+    quiet: bool,
+) -> int:
+    """``tlplan batch``: a campaign's cells on Dask, rows streamed to ``output``; 0 when
+    no cell failed, 1 when some did (their rows say why)."""
+    import dataclasses
+    import functools
+    import json
+
+    from tlplan.batch import load_campaign, run_campaign
+    from tlplan.batch.runner import cluster_rows, require_distributed
+    from tlplan.errors import TlplanError
+    from tlplan.report.output import emit
+    from tlplan.report.rows import results_format
+
+    if output is None and not as_json:
+        raise TlplanError("nothing to write: give -o results.csv (or .parquet) and/or --json")
+    if output is not None:
+        results_format(output)
+    require_distributed()
+    campaign = load_campaign(campaign_file)
+    if time_limit is not None:
+        campaign.cells = [dataclasses.replace(cell, time_limit=time_limit) for cell in campaign.cells]
+    if not quiet:
+        for warning in campaign.warnings:
+            print(f"warning: {warning}", file=sys.stderr)
+    cache = str(cache_dir) if cache_dir is not None else None
+    rows_of = functools.partial(cluster_rows, workers=workers, scheduler=scheduler, cache_dir=cache)
+    with batch_progress(quiet) as (on_start, on_row):
+        try:
+            run = run_campaign(campaign, rows_of, output, retry_failed, on_row=on_row, on_start=on_start)
+        except KeyboardInterrupt:
+            if output is not None:
+                print(f"interrupted: every finished cell is in {output}; rerun to go on", file=sys.stderr)
+            raise
+    if as_json:
+        emit(json.dumps(run.rows, indent=1) + "\n", None)
+    if not quiet:
+        where = f" -> {output}" if output is not None else ""
+        print(
+            f"{campaign.name}: {len(campaign.cells)} cells, {run.ran} run, {run.skipped} already recorded, "
+            f"{run.failed} failed{where}",
+            file=sys.stderr,
+        )
+    return 1 if run.failed else EXIT_OK
+
+
+def batch_progress(quiet: bool):
+    """A rich bar of cells done and failed, with an ETA, on a terminal's stderr; the
+    context gives the ``(on_start, on_row)`` callbacks of :func:`tlplan.batch.run_campaign`."""
+    import contextlib
+
+    if quiet or not sys.stderr.isatty():
+        return contextlib.nullcontext((lambda _n: None, lambda _row: None))
+    from rich.console import Console
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
+
+    @contextlib.contextmanager
+    def bar():
+        columns = (
+            TextColumn("{task.description}"),
+            BarColumn(),
+            MofNCompleteColumn(),
+            TextColumn("[red]{task.fields[failed]} failed"),
+            TimeRemainingColumn(),
+        )
+        with Progress(*columns, console=Console(stderr=True), transient=True) as progress:
+            task = progress.add_task("cells", total=None, failed=0)
+            failed = 0
+
+            def on_start(total: int) -> None:
+                progress.update(task, total=total)
+
+            def on_row(row: dict) -> None:
+                nonlocal failed
+                failed += row["status"] == "error"
+                progress.update(task, advance=1, failed=failed, description=row["problem"])
+
+            yield on_start, on_row
+
+    return bar()

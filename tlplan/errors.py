@@ -66,3 +66,7 @@ class EnvironmentLoadError(TlplanError):
 
 class SolutionError(TlplanError):
     """A solution file that cannot be read (for ``tlplan verify``)."""
+
+
+class MissingDependencyError(TlplanError):
+    """An optional package is not installed (e.g. Dask for ``tlplan batch``: ``pip install 'tlplan[batch]'``)."""

@@ -10,7 +10,10 @@ from cli_support import PROBLEMS
 SHARED_OSM = PROBLEMS.parent.parent / "shared" / "data" / "osm" / "liechtenstein.osm.pbf"
 
 
-@pytest.mark.parametrize("name", sorted(p.stem for p in PROBLEMS.glob("*.yaml")))
+CAMPAIGNS = ("campaign",)  # problems/campaign.yaml is a tlplan batch campaign, tested in tests/batch
+
+
+@pytest.mark.parametrize("name", sorted(p.stem for p in PROBLEMS.glob("*.yaml") if p.stem not in CAMPAIGNS))
 def test_problem_solves_and_verifies(tlplan, tmp_path, name):
     problem = PROBLEMS / f"{name}.yaml"
     if name.startswith("city-") and not SHARED_OSM.is_file():

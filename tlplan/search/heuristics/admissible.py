@@ -19,6 +19,7 @@ import numpy as np
 
 from tlplan.relax.tables import LetterTables
 from tlplan.search.distances import all_pairs, arcs_graph, compile_dijkstra, distances_to_sets, nearest
+from tlplan.search.heuristics.memo import MEMO
 from tlplan.search.heuristics.table import HeuristicTable
 from tlplan.search.task import ProductTask
 
@@ -67,7 +68,8 @@ def build(task: ProductTask) -> HeuristicTable:
     tables, lam = task.tables, task.lam
     letter_moves, eps_moves = _useful_moves(tables, np.bincount(task.node_letter, minlength=tables.n_letters))
     targets = _targets(task.node_letter, np.unique(letter_moves.letter), tables.n_letters)
-    D = distances_to_sets(task.ts, [nodes for nodes, row in zip(targets.nodes, targets.row) if row >= 0])
+    sets = [nodes for nodes, row in zip(targets.nodes, targets.row) if row >= 0]
+    D, reused = MEMO.distances(task.ts, sets, distances_to_sets)  # shared by a campaign's cells on one map
     moves = _per_target(letter_moves, targets)
     H = _abstract_cost_to_go(tables, moves, eps_moves, _target_minima(D, targets), lam)
     E = _epsilon_closure(tables, eps_moves, lam)
@@ -82,7 +84,13 @@ def build(task: ProductTask) -> HeuristicTable:
         admissible=True,
         consistent=True,
         precompute_s=time.perf_counter() - t0,
-        extra={"targets": len(targets.row), "distance_arrays": len(D), "rows": len(row_target), "jit_s": jit_s},
+        extra={
+            "targets": len(targets.row),
+            "distance_arrays": len(D),
+            "distances_reused": reused,
+            "rows": len(row_target),
+            "jit_s": jit_s,
+        },
     )
 
 
