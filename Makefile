@@ -5,7 +5,7 @@ BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 TSTAMP := $(VENV)/.installed-test
 
-.PHONY: run test lint bench install install-test mona clean
+.PHONY: run test lint bench bench-batch install install-test mona clean
 
 $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
@@ -46,6 +46,10 @@ lint: $(TSTAMP)
 
 bench: $(STAMP)
 	$(BIN)/tlplan bench --output docs/benchmarks.md
+
+# Campaigns: tlplan batch on 1 and 2 workers against tlplan solve processes (about 15 minutes).
+bench-batch: $(TSTAMP)
+	$(BIN)/tlplan bench --batch --output docs/batch-benchmarks.md
 
 clean:
 	rm -rf $(VENV) .pytest_cache .hypothesis

@@ -169,7 +169,13 @@ def synthetic_problem(workload: Workload, gr: Path, co: Path, workdir: Path, see
 
 
 def run_solve(
-    problem: Path, heuristic: str, engine: str, gamma: float | None, cache_dir: Path, time_limit: float
+    problem: Path,
+    heuristic: str,
+    engine: str,
+    gamma: float | None,
+    cache_dir: Path,
+    time_limit: float,
+    lam: float | None = None,
 ) -> tuple[dict, float, str | None]:
     """One ``tlplan solve`` process; returns its JSON document, wall time and error text."""
     cmd = [
@@ -190,6 +196,8 @@ def run_solve(
     ]
     if gamma is not None:
         cmd += ["--gamma", str(gamma)]
+    if lam is not None:
+        cmd += ["--lambda", str(lam)]
     t0 = time.perf_counter()
     proc = subprocess.run(cmd, capture_output=True, text=True, timeout=time_limit + 600)
     wall = time.perf_counter() - t0

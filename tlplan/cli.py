@@ -1,7 +1,7 @@
 """The ``tlplan`` command line: thin click commands over the library.
 
 JSON goes to stdout, human summaries to stderr.  Exit status: 0 solved (or
-verified), 1 a plan that fails ``verify``, 2 bad input, 3 infeasible, 4 a limit
+verified), 1 a plan that fails ``verify`` (``batch``: some cell failed), 2 bad input, 3 infeasible, 4 a limit
 was reached, 130 interrupted.
 """
 
@@ -236,14 +236,31 @@ def verify(problem_file, solution_file, cache_dir, quiet):
     show_default=True,
     help="Size of the synthetic graph (arcs scale with it); smaller for a quick look.",
 )
+@click.option(
+    "--batch",
+    "batch_only",
+    is_flag=True,
+    help="Instead: campaigns of the workloads, tlplan batch on 1 and 2 workers against tlplan solve processes"
+    " (make bench-batch: docs/batch-benchmarks.md).",
+)
 @user_errors
-def bench(output, workdir, seed, names, city, sweep, time_limit, nodes):
+def bench(output, workdir, seed, names, city, sweep, time_limit, nodes, batch_only):
     """Measure the paper's Table I workloads with every engine and heuristic."""
     from rich.console import Console
 
     from tlplan.bench import run_bench
 
     console = Console(stderr=True)
+    if batch_only:
+        from tlplan.bench_batch import run_batch_bench
+        from tlplan.env.cache import default_cache_dir
+
+        text = run_batch_bench(
+            output, workdir or default_cache_dir() / "bench", seed, nodes, time_limit, progress=console.log
+        )
+        if output is None:
+            click.echo(text, nl=False)
+        return
     text = run_bench(
         output,
         workdir,
