@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import functools
 import sys
+import warnings
 from pathlib import Path
 
 import click
@@ -97,6 +98,17 @@ def search_options(command):
 @click.version_option(package_name="tlplan")
 def main():
     """Temporal-logic path planning with user preferences on relaxed task satisfaction."""
+    warnings.showwarning = _show_warning
+
+
+def _show_warning(message, category, filename, lineno, file=None, line=None):
+    """The library's warnings about a problem (a label on no node, a far snap) as ``warning: ...``."""
+    from tlplan.env.labels import LabelWarning
+
+    if issubclass(category, LabelWarning):
+        click.echo(f"warning: {message}", err=True)
+    else:
+        click.echo(warnings.formatwarning(message, category, filename, lineno, line), err=True, nl=False)
 
 
 @main.command()

@@ -24,9 +24,15 @@ def exit_status(doc: dict) -> int:
 
 
 def load(problem_file: Path, lam: float | None, quiet: bool):
-    """Load and validate a problem, printing its warnings to stderr."""
+    """Load and validate a problem, printing its warnings to stderr (and, later, the map's:
+    labels that match nothing, points far from the streets) unless ``quiet``."""
+    import warnings
+
+    from tlplan.env.labels import LabelWarning
     from tlplan.problem import load_problem, with_overrides
 
+    if quiet:
+        warnings.simplefilter("ignore", LabelWarning)
     problem = with_overrides(load_problem(problem_file), lam=lam)
     if not quiet:
         for warning in problem.warnings:

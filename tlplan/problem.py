@@ -47,12 +47,16 @@ PROP_PATTERN = r"[a-z_][a-z0-9_]*"
 HEURISTICS = ("zero", "paper", "admissible")
 NETWORK_TYPES = ("drive", "drive_service", "walk", "bike", "all", "all_public")
 ENV_KINDS = ("grid", "osm", "graphml", "dimacs")
+OSM_WEIGHTS = ("length", "travel_time")
+#: Maps whose points snap to nodes by great-circle distance, so ``max_snap_m`` applies.
+_SNAPPING_KINDS = ("osm", "graphml")
 
 # ---------------------------------------------------------------------------
 # the schema
 
 PROP = Str(PROP_PATTERN, what=f"a proposition name matching {PROP_PATTERN}")
 FILE = Str(what="a file name")
+SPEED = Number(min=0, what="a speed in km/h > 0")  # 0 is refused by the loader
 CELL = Tuple(Int(min=0), Int(min=0), what="a [row, col] cell of integers >= 0")
 
 
@@ -121,7 +125,14 @@ KIND_SCHEMAS = {
         what="a grid mapping {size: [rows, cols], ...}",
     ),
     "osm": Map(
-        optional={"file": FILE, "place": Str(what="a place name"), "network_type": (Enum(*NETWORK_TYPES), "drive")},
+        optional={
+            "file": FILE,
+            "place": Str(what="a place name"),
+            "network_type": (Enum(*NETWORK_TYPES), "drive"),
+            "weight": (Enum(*OSM_WEIGHTS), "length"),
+            "speeds": DictOf(Str(what="a highway type"), SPEED, what="a mapping of highway types to km/h"),
+            "fallback_speed": SPEED,
+        },
         exactly_one=[("file", "place")],
         what="an osm mapping {file: FILE} or {place: NAME}",
     ),
@@ -151,6 +162,7 @@ ENVIRONMENT = Variant(
             optional={
                 "labels": (DictOf(PROP, _LABEL_VALUES[kind], what="a mapping of propositions to nodes"), {}),
                 "random_labels": RANDOM_LABELS,
+                **({"max_snap_m": Number(min=0, what="a distance in metres >= 0")} if kind in _SNAPPING_KINDS else {}),
             },
             what="an environment mapping",
         )

@@ -31,11 +31,22 @@ def test_plot_draws_a_grid_plan(tlplan, tmp_path):
 @pytest.mark.skipif(not OSM_FILE.exists(), reason="no OSM extract in ../shared")
 def test_solve_geojson_on_a_road_map(tlplan, tmp_path):
     problem, out = write(tmp_path / "osm.yaml", OSM_PROBLEM), tmp_path / "plan.geojson"
-    run = tlplan("solve", problem, "--geojson", out, "-q")
+    run = tlplan("solve", problem, "--geojson", out)
     assert run.code == 0, run.stderr
+    doc = run.json()
+    assert doc["route"]["weight"] == "length" and doc["route"]["length_m"] == pytest.approx(doc["cost"]["travel"])
+    assert doc["route"]["travel_time_s"] is None  # no street of this tiny extract has a maxspeed
+    assert doc["snapping"]["start"]["snap_distance_m"] < 250
+    assert "warning: environment.labels.a" not in run.stderr
     collection = json.loads(out.read_text())
     line = next(f for f in collection["features"] if f["properties"]["kind"] == "trajectory")
-    assert [[lat, lon] for lon, lat in line["geometry"]["coordinates"]] == [e["pos"] for e in run.json()["trajectory"]]
+    coordinates = [[lat, lon] for lon, lat in line["geometry"]["coordinates"]]
+    assert coordinates[0] == doc["trajectory"][0]["pos"] and coordinates[-1] == doc["trajectory"][-1]["pos"]
+    assert line["properties"]["attribution"] == "© OpenStreetMap contributors (ODbL)"
+    far = tlplan("solve", write(tmp_path / "far.yaml", OSM_PROBLEM.replace("[37.806, -122.291]", "[37.9, -122.291]")))
+    assert (
+        far.code == 0 and "warning: environment.start: [37.9, -122.291] is 9.2 km from the nearest node" in far.stderr
+    )
 
 
 def test_solve_geojson_refuses_a_grid_before_searching(tlplan, tmp_path: Path):

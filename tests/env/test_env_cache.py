@@ -81,3 +81,33 @@ def test_unwritable_directory_means_no_caching(tmp_path, ts):
     cache = GraphCache(tmp_path / "file" / "sub")  # a path below a file can never be created
     assert cache.transition_system("k", lambda: ts) is ts
     assert cache.load("k") is None
+
+
+def test_street_geometry_round_trips_and_old_entries_rebuild(tmp_path):
+    from env_support import osm_file
+
+    from tlplan.env import cache as cache_module
+    from tlplan.env.osm import read_osm
+    from tlplan.env.ts import ARC_FIELDS
+
+    ts = read_osm(osm_file("west-oakland.osm.bz2"))
+    cache = GraphCache(tmp_path)
+    cache.transition_system("k", lambda: ts)
+    again = cache.transition_system("k", lambda: pytest.fail("rebuilt a good entry"))
+    for name in ARC_FIELDS:
+        assert np.array_equal(getattr(again, name), getattr(ts, name)), name
+    assert np.array_equal(again.path_points([0, int(ts.indices[0])]), ts.path_points([0, int(ts.indices[0])]))
+    # Offsets that do not end where the points do make the entry unusable.
+    arrays = cache.load("k")
+    arrays["geometry_indptr"] = arrays["geometry_indptr"][:-1]
+    cache.store("k", arrays)
+    builds = []
+    cache.transition_system("k", lambda: builds.append(1) or ts)
+    assert builds == [1]
+    # A format without geometry is another key: old entries are never read as new ones.
+    old_key = cache.key("osm", [osm_file("west-oakland.osm.bz2")])
+    cache_module.FORMAT_VERSION -= 1
+    try:
+        assert cache.key("osm", [osm_file("west-oakland.osm.bz2")]) != old_key
+    finally:
+        cache_module.FORMAT_VERSION += 1

@@ -1,4 +1,5 @@
 import networkx as nx
+import numpy as np
 import osmnx
 import pytest
 from env_support import arc_set, osm_file
@@ -41,6 +42,12 @@ def test_osmnx_graphml_round_trip(tmp_path):
     assert ts.meta["crs"] == "EPSG:4326" and set(ts.keys) == set(graph.nodes)
     node = next(iter(graph.nodes))
     assert ts.pos[ts.index_of(node)].tolist() == [graph.nodes[node]["y"], graph.nodes[node]["x"]]
+    # osmnx's edge geometry (WKT in the file) and lengths come along.
+    u, v, data = next((u, v, d) for u, v, d in graph.edges(data=True) if "geometry" in d and u != v)
+    i, j = ts.index_of(u), ts.index_of(v)
+    if ts.weights[ts.arc_index(i, j)] == min(d["length"] for d in graph[u][v].values()):
+        assert np.allclose(ts.path_points([i, j]), np.array(data["geometry"].coords)[:, ::-1])
+    assert np.array_equal(ts.arc_length_m, ts.weights) and ts.geometry_points is not None
     spec = {
         "graphml": {"file": "wo.graphml"},
         "start": {"point": [37.81, -122.29]},

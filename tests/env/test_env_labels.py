@@ -1,8 +1,10 @@
+import warnings
+
 import numpy as np
 import pytest
 from env_support import osm_file
 
-from tlplan.env import LabelWarning, load_environment
+from tlplan.env import LabelWarning, SnapWarning, load_environment
 from tlplan.env.labels import NodeResolver
 from tlplan.env.osm import read_osm
 from tlplan.errors import ProblemError
@@ -123,3 +125,37 @@ def test_liechtenstein_city_labels(tmp_path, liechtenstein):
     }
     env = load_environment(spec, tmp_path, tmp_path)
     assert 10 <= len(env.labels["fuel"]) <= 14 and len(env.labels["bakery"]) == 8 and len(env.labels["books"]) == 3
+
+
+def test_areas_are_placed_at_osmnx_centroids():
+    """Polygons at their area centroid, ways at their line's, nodes where they are: as osmnx."""
+    import osmnx
+
+    from tlplan.env.osm import feature_points
+
+    tags = {"amenity": ["school", "place_of_worship", "parking"], "leisure": "park"}
+    expected = osmnx.features_from_xml(osm_file("aguascalientes.osm.bz2"), tags=tags)
+    with pytest.warns(UserWarning, match="geographic CRS"):
+        centroids = expected.geometry.centroid
+    (ours,) = feature_points(str(osm_file("aguascalientes.osm.pbf")), [tags])
+    assert len(ours) == len(expected) and any(expected.geometry.geom_type == "Polygon")
+    key = lambda points: sorted(map(tuple, np.round(points, 6)))  # noqa: E731
+    assert key(ours) == key(np.column_stack([centroids.y, centroids.x]))
+
+
+def test_snap_distances_are_reported_and_far_snaps_warn(tmp_path):
+    near, far = [21.8825, -102.2955], [22.5, -102.29]  # far: 60 km north of the extract
+    spec = aguascalientes(labels={"a": {"point": near}, "school": {"tags": {"amenity": "school"}}})
+    with pytest.warns(SnapWarning, match=r"environment.start: \[22.5, -102.29\] is 6\d.\d km from the nearest node"):
+        env = load_environment(spec | {"start": {"point": far}}, tmp_path, tmp_path)
+    assert env.snapping["start"]["snap_distance_m"] > 60_000 and env.snapping["max_snap_m"] == 250
+    school = env.snapping["labels"]["school"]
+    assert school["features"] >= school["nodes"] == len(env.labels["school"]) > 0
+    assert 0 <= school["snap_distance_m"]["mean"] <= school["snap_distance_m"]["max"]
+    assert env.snapping["labels"]["a"]["features"] == 1
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", SnapWarning)  # a looser threshold: no warning
+        env = load_environment(spec | {"max_snap_m": 100_000, "start": {"point": far}}, tmp_path, tmp_path)
+    assert env.snapping["max_snap_m"] == 100_000
+    grid = load_environment(GRID, tmp_path, tmp_path)
+    assert grid.snapping == {}

@@ -46,6 +46,48 @@ def test_graph_is_the_strong_core_of_osmnx_graph():
     assert {(u, v): pytest.approx(w) for u, v, w in arc_set(ts)} == expected
 
 
+def test_arcs_keep_the_street_geometry_and_travel_times_of_osmnx():
+    """Each arc's points are osmnx's edge geometry; its travel time osmnx's add_edge_speeds/travel_times."""
+    file = osm_file("aguascalientes.osm.bz2")
+    ways = set(_drive_way_ids(file))
+    graph = osmnx.graph_from_xml(file, simplify=False, retain_all=True)
+    graph.remove_edges_from([(u, v, k) for u, v, k, d in graph.edges(keys=True, data=True) if d["osmid"] not in ways])
+    graph.remove_nodes_from([n for n in list(graph) if graph.degree(n) == 0])
+    graph = osmnx.simplify_graph(osmnx.truncate.largest_component(graph, strongly=True))
+    osmnx.add_edge_travel_times(osmnx.add_edge_speeds(graph))
+    ts = read_osm(file, "drive")
+    assert ts.meta["weight"] == "length" and np.array_equal(ts.arc_length_m, ts.weights)
+    checked = timed = 0
+    for i in range(ts.n_nodes):
+        for j in ts.indices[ts.indptr[i] : ts.indptr[i + 1]].tolist():
+            e = ts.arc_index(i, j)
+            u, v = ts.keys[i], ts.keys[j]
+            data = min(graph[u][v].values(), key=lambda d: d["length"])
+            points = ts.path_points([i, j])
+            expected = np.array(data["geometry"].coords)[:, ::-1] if "geometry" in data else ts.pos[[i, j]]
+            assert np.allclose(points, expected, atol=1e-7)
+            checked += len(points) > 2
+            if isinstance(data["highway"], str):  # osmnx takes a list's first value, in set order
+                assert ts.arc_time_s[e] == pytest.approx(data["travel_time"])
+                timed += 1
+    assert checked > 50 and timed > 0.8 * ts.n_arcs
+
+
+def test_travel_time_weights_and_speed_overrides(tmp_path):
+    spec = {"file": str(osm_file("aguascalientes.osm.pbf")), "weight": "travel_time"}
+    fastest = load_environment({"osm": spec, "start": {"point": [21.88, -102.29]}}, tmp_path, tmp_path)
+    assert fastest.meta["weight"] == "travel_time" and np.array_equal(fastest.weights, fastest.arc_time_s)
+    speed_kph = fastest.arc_length_m / fastest.arc_time_s * 3.6
+    assert np.all((5 < speed_kph) & (speed_kph < 130))
+    slow = {**spec, "speeds": {"residential": 5.0}, "fallback_speed": 7.0}
+    slowed = load_environment({"osm": slow, "start": {"point": [21.88, -102.29]}}, tmp_path, tmp_path)
+    assert slowed.arc_time_s.sum() > fastest.arc_time_s.sum()
+    with pytest.raises(ProblemError, match="speed in km/h > 0"):
+        load_environment({"osm": {**spec, "speeds": {"residential": 0}}, "start": 1}, tmp_path, tmp_path)
+    with pytest.raises(ProblemError, match="weight must be one of length, travel_time"):
+        load_environment({"osm": {**spec, "weight": "time"}, "start": 1}, tmp_path, tmp_path)
+
+
 def _drive_way_ids(file):
     conditions = network_conditions("drive")
     for way in osmium.FileProcessor(str(file)).with_filter(osmium.filter.EntityFilter(osmium.osm.WAY)):

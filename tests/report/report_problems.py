@@ -13,7 +13,8 @@ from tlplan.planner import build
 from tlplan.problem import load_problem
 
 ROOT = Path(__file__).resolve().parents[2]
-OSM_FILE = ROOT.parent / "shared" / "data" / "osm" / "west-oakland.osm.bz2"
+OSM_DIR = ROOT.parent / "shared" / "data" / "osm"
+OSM_FILE = OSM_DIR / "west-oakland.osm.bz2"
 
 GRID_PROBLEM = """\
 name: tiny-grid
@@ -40,7 +41,26 @@ relaxations:
 """
 
 
+#: city-phi1-relax's task on Liechtenstein (needs ../shared).
+LIECHTENSTEIN_PROBLEM = f"""\
+name: vaduz
+environment:
+  osm: {{file: {OSM_DIR / "liechtenstein.osm.pbf"}, network_type: drive}}
+  labels:
+    groceries: {{tags: {{shop: supermarket}}}}
+    rest: {{tags: {{tourism: hotel}}}}
+    bakery: {{tags: {{shop: bakery}}}}
+  start: {{point: [47.1410, 9.5209]}}
+  max_snap_m: 1000
+formula: "F (groceries & F (fuel & F bakery))"
+relaxations:
+  - {{from: fuel, to: rest, cost: 5}}
+"""
+
+
 def planning_of(tmp_path: Path, text: str):
+    if str(OSM_DIR) in text and not OSM_DIR.is_dir():
+        pytest.skip(f"{OSM_DIR} is not available")
     path = tmp_path / "problem.yaml"
     path.write_text(text)
     return build(load_problem(path), tmp_path / "cache")

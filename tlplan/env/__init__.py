@@ -14,14 +14,24 @@ from tlplan.env.dimacs import load_dimacs
 from tlplan.env.graphml import feature_points as graphml_features
 from tlplan.env.graphml import load_graphml
 from tlplan.env.grid import load_grid
-from tlplan.env.labels import FeatureReader, LabelWarning, NodeResolver, random_labels, resolve_labels, resolve_start
+from tlplan.env.labels import (
+    MAX_SNAP_M,
+    FeatureReader,
+    LabelWarning,
+    NodeResolver,
+    SnapWarning,
+    random_labels,
+    resolve_labels,
+    resolve_start,
+    snap_summary,
+)
 from tlplan.env.osm import feature_points as osm_features
 from tlplan.env.osm import load_osm
 from tlplan.env.spec import require_mapping
 from tlplan.env.ts import TransitionSystem
 from tlplan.errors import ProblemError
 
-__all__ = ["LabelWarning", "TransitionSystem", "load_environment"]
+__all__ = ["LabelWarning", "SnapWarning", "TransitionSystem", "load_environment"]
 
 KINDS = ("grid", "osm", "graphml", "dimacs")
 _PATH = ("environment",)
@@ -34,7 +44,7 @@ def load_environment(spec: dict, base_dir: Path, cache_dir: Path | None = None) 
     ----------
     spec : dict
         Exactly one of ``grid``, ``osm``, ``graphml``, ``dimacs``; ``labels``,
-        optional ``random_labels`` and ``start`` (see ``docs/environments.md``).
+        optional ``random_labels``, ``start`` and ``max_snap_m`` (see ``docs/environments.md``).
     base_dir : Path
         Relative file names are relative to it (the problem file's folder).
     cache_dir : Path, optional
@@ -61,12 +71,15 @@ def load_environment(spec: dict, base_dir: Path, cache_dir: Path | None = None) 
     cache = GraphCache(cache_dir)
     options = require_mapping(spec[kind], _PATH + (kind,))
     ts = _loaders()[kind](options, Path(base_dir), cache, _PATH + (kind,))
-    resolver = NodeResolver(ts, _feature_readers().get(kind), cache)
+    max_snap_m = spec.get("max_snap_m", MAX_SNAP_M)
+    resolver = NodeResolver(ts, _feature_readers().get(kind), cache, max_snap_m)
     ts.start = resolve_start(resolver, spec.get("start"), _PATH + ("start",))
     labels = resolve_labels(resolver, spec.get("labels"), _PATH + ("labels",))
     if spec.get("random_labels") is not None:
         labels = random_labels(ts, spec["random_labels"], labels, _PATH + ("random_labels",))
     ts.labels = labels
+    if ts.meta.get("crs") == "EPSG:4326":
+        ts.snapping = snap_summary(resolver, ts, _PATH + ("labels",), _PATH + ("start",))
     return ts
 
 

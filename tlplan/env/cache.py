@@ -22,10 +22,10 @@ from pathlib import Path
 
 import numpy as np
 
-from tlplan.env.ts import TransitionSystem
+from tlplan.env.ts import ARC_FIELDS, TransitionSystem, arc_fields
 
 #: Bump when the converted form changes (loader semantics or array layout).
-FORMAT_VERSION = 1
+FORMAT_VERSION = 2  # 2: street geometry, arc lengths and travel times
 
 _CHUNK = 1 << 20
 
@@ -117,6 +117,7 @@ def ts_to_arrays(ts: TransitionSystem) -> dict[str, np.ndarray]:
         "pos": ts.pos,
         "kind": np.asarray(ts.kind),
         "meta": np.asarray(json.dumps(meta)),
+        **arc_fields(ts),
     }
 
 
@@ -125,6 +126,8 @@ def ts_from_arrays(arrays: dict[str, np.ndarray]) -> TransitionSystem | None:
     try:
         indptr, indices, keys = arrays["indptr"], arrays["indices"], arrays["keys"]
         consistent = len(keys) == len(indptr) - 1 and indptr[-1] == len(indices) == len(arrays["weights"])
+        streets = {name: arrays[name] for name in ARC_FIELDS if name in arrays}
+        consistent = consistent and _streets_consistent(streets, len(indices))
         if not consistent:
             return None
         return TransitionSystem(
@@ -135,6 +138,19 @@ def ts_from_arrays(arrays: dict[str, np.ndarray]) -> TransitionSystem | None:
             pos=arrays["pos"],
             kind=str(arrays["kind"]),
             meta=json.loads(str(arrays["meta"])),
+            **streets,
         )
     except (KeyError, ValueError, IndexError):
         return None
+
+
+def _streets_consistent(streets: dict[str, np.ndarray], n_arcs: int) -> bool:
+    """Per-arc arrays of the right lengths; geometry offsets that end where the points do."""
+    if any(len(streets[name]) != n_arcs for name in ("arc_length_m", "arc_time_s") if name in streets):
+        return False
+    if ("geometry_indptr" in streets) != ("geometry_points" in streets):
+        return False
+    if "geometry_indptr" in streets:
+        offsets, points = streets["geometry_indptr"], streets["geometry_points"]
+        return len(offsets) == n_arcs + 1 and offsets[0] == 0 and offsets[-1] == len(points) and points.ndim == 2
+    return True

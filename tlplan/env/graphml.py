@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 import xml.etree.ElementTree as ET
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -11,7 +12,7 @@ import numpy as np
 from tlplan.env.cache import GraphCache
 from tlplan.env.spec import resolve_file
 from tlplan.env.tags import TagQuery, matches
-from tlplan.env.ts import TransitionSystem, csr_from_arcs
+from tlplan.env.ts import TransitionSystem, csr_from_arcs, select_arcs
 from tlplan.errors import EnvironmentLoadError, ProblemError
 
 if TYPE_CHECKING:  # networkx is imported where used: it costs CLI start-up otherwise
@@ -53,23 +54,80 @@ def read_graphml(file: Path, weight: str = "length") -> TransitionSystem:
 
 
 def ts_from_networkx(graph: nx.Graph, weight: str, source: Path | str) -> TransitionSystem:
-    """Convert a networkx graph (e.g. one osmnx built) into a transition system."""
+    """Convert a networkx graph (e.g. one osmnx built) into a transition system.
+
+    Edges keep what osmnx gives them: their ``geometry`` (a shapely LineString,
+    or its WKT text in GraphML) as street geometry, ``length`` (metres) and
+    ``travel_time`` (seconds) when every edge has them.
+    """
     nodes = list(graph.nodes)
     index = {node: i for i, node in enumerate(nodes)}
-    tails, heads, lengths = [], [], []
-    for u, v, data in graph.edges(data=True):
-        tails.append(index[u])
-        heads.append(index[v])
-        lengths.append(_edge_length(data, weight, u, v, source))
-    tails, heads, lengths = np.array(tails, dtype=np.int64), np.array(heads, dtype=np.int64), np.array(lengths)
+    pos = _positions(graph, nodes)
+    edges = list(graph.edges(data=True))
+    tails = np.array([index[u] for u, _, _ in edges], dtype=np.int64)
+    heads = np.array([index[v] for _, v, _ in edges], dtype=np.int64)
+    lengths = np.array([_edge_length(data, weight, u, v, source) for u, v, data in edges], dtype=np.float64)
+    streets = _street_fields(edges, pos[tails], pos[heads])
     if not graph.is_directed():
         tails, heads, lengths = np.concatenate([tails, heads]), np.concatenate([heads, tails]), np.tile(lengths, 2)
-    indptr, indices, weights = csr_from_arcs(len(nodes), tails, heads, lengths)
+        streets = _both_ways(streets)
+    indptr, indices, weights, arcs = csr_from_arcs(len(nodes), tails, heads, lengths, with_arcs=True)
     crs = str(graph.graph.get("crs", "unknown"))
     meta = {"source": str(source), "crs": "EPSG:4326" if crs.lower() in _LATLON_CRS else crs, "weight": weight}
     return TransitionSystem(
-        indptr, indices, weights, keys=_keys(nodes), pos=_positions(graph, nodes), kind="graphml", meta=meta
+        indptr, indices, weights, keys=_keys(nodes), pos=pos, kind="graphml", meta=meta, **select_arcs(streets, arcs)
     )
+
+
+def _street_fields(edges: list, tail_pos: np.ndarray, head_pos: np.ndarray) -> dict[str, np.ndarray]:
+    """Per-edge geometry (points between the ends, ``[y, x]``), ``length`` and ``travel_time``."""
+    fields: dict[str, np.ndarray] = {}
+    for name, attribute in (("arc_length_m", "length"), ("arc_time_s", "travel_time")):
+        values = [_number(data.get(attribute)) for _, _, data in edges]
+        if edges and all(v is not None for v in values):
+            fields[name] = np.array(values, dtype=np.float64)
+    between = [_interior(data.get("geometry"), t, h) for (_, _, data), t, h in zip(edges, tail_pos, head_pos)]
+    if any(len(points) for points in between):
+        fields["geometry_indptr"] = np.concatenate([[0], np.cumsum([len(points) for points in between])])
+        fields["geometry_points"] = np.concatenate([np.reshape(points, (-1, 2)) for points in between])
+    return fields
+
+
+def _interior(geometry: Any, tail: np.ndarray, head: np.ndarray) -> np.ndarray:
+    """The points of an edge's LineString between its ends, ``[y, x]``, oriented tail to head."""
+    if isinstance(geometry, str):
+        import shapely
+
+        try:
+            geometry = shapely.from_wkt(geometry)
+        except shapely.errors.GEOSException:
+            return np.zeros((0, 2))
+    coords = getattr(geometry, "coords", None) if getattr(geometry, "geom_type", None) == "LineString" else None
+    if coords is None or len(coords) < 3:
+        return np.zeros((0, 2))
+    points = np.asarray(coords, dtype=np.float64)[:, 1::-1]  # (x, y) -> [y, x]
+    if np.sum((points[0] - head) ** 2) < np.sum((points[0] - tail) ** 2):
+        points = points[::-1]
+    return points[1:-1]
+
+
+def _both_ways(fields: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+    """The fields of an undirected graph's edges, then of their reverses (geometry reversed)."""
+    out = {name: np.tile(fields[name], 2) for name in ("arc_length_m", "arc_time_s") if name in fields}
+    if "geometry_indptr" in fields:
+        indptr, points = fields["geometry_indptr"], fields["geometry_points"]
+        reversed_points = np.concatenate([points[lo:hi][::-1] for lo, hi in zip(indptr[:-1], indptr[1:])])
+        out["geometry_indptr"] = np.concatenate([indptr, indptr[-1] + indptr[1:]])
+        out["geometry_points"] = np.concatenate([points, reversed_points.reshape(-1, 2)])
+    return out
+
+
+def _number(value: Any) -> float | None:
+    try:
+        number = float(value)
+    except (TypeError, ValueError):
+        return None
+    return number if math.isfinite(number) and number >= 0 else None
 
 
 def feature_points(source: str, queries: list[TagQuery]) -> list[np.ndarray]:

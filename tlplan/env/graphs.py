@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from tlplan.env.ts import TransitionSystem, csr_from_arcs
+from tlplan.env.ts import TransitionSystem, arc_fields, csr_from_arcs, select_arcs
 
 #: Mean Earth radius in metres, the value osmnx uses.
 EARTH_RADIUS_M = 6_371_009.0
@@ -41,9 +41,18 @@ def strong_part(ts: TransitionSystem) -> TransitionSystem:
     tails = np.repeat(np.arange(ts.n_nodes), np.diff(ts.indptr))
     keep = largest_strong_component(ts.n_nodes, tails, ts.indices)
     renumber = np.cumsum(keep) - 1
-    arc_in = keep[tails] & keep[ts.indices]
-    indptr, indices, weights = csr_from_arcs(
-        int(keep.sum()), renumber[tails[arc_in]], renumber[ts.indices[arc_in]], ts.weights[arc_in]
+    arc_in = np.flatnonzero(keep[tails] & keep[ts.indices])
+    indptr, indices, weights, arcs = csr_from_arcs(
+        int(keep.sum()), renumber[tails[arc_in]], renumber[ts.indices[arc_in]], ts.weights[arc_in], with_arcs=True
     )
     keys = [k for k, kept in zip(ts.keys, keep.tolist()) if kept]
-    return TransitionSystem(indptr, indices, weights, keys=keys, pos=ts.pos[keep], kind=ts.kind, meta=dict(ts.meta))
+    return TransitionSystem(
+        indptr,
+        indices,
+        weights,
+        keys=keys,
+        pos=ts.pos[keep],
+        kind=ts.kind,
+        meta=dict(ts.meta),
+        **select_arcs(arc_fields(ts), arc_in[arcs]),
+    )

@@ -15,6 +15,7 @@ from typing import Any
 import numpy as np
 
 from tlplan.env.cache import GraphCache
+from tlplan.env.graphs import great_circle
 from tlplan.env.grid import check_cell
 from tlplan.env.spec import require_int, require_mapping, require_pair
 from tlplan.env.tags import TagQuery, check_query
@@ -25,8 +26,16 @@ from tlplan.errors import ProblemError
 FeatureReader = Callable[[str, list[TagQuery]], list[np.ndarray]]
 
 
+#: Snapping farther than this many metres warns (``environment.max_snap_m`` overrides it).
+MAX_SNAP_M = 250.0
+
+
 class LabelWarning(UserWarning):
     """A label that ends up on no node (e.g. a tag query that matches nothing)."""
+
+
+class SnapWarning(LabelWarning):
+    """A point or feature far from the nearest node of the map (farther than ``max_snap_m``)."""
 
 
 class NodeResolver:
@@ -43,11 +52,18 @@ class NodeResolver:
     """
 
     def __init__(
-        self, ts: TransitionSystem, feature_reader: FeatureReader | None = None, cache: GraphCache | None = None
+        self,
+        ts: TransitionSystem,
+        feature_reader: FeatureReader | None = None,
+        cache: GraphCache | None = None,
+        max_snap_m: float = MAX_SNAP_M,
     ):
         self.ts = ts
         self.feature_reader = feature_reader
         self.cache = cache
+        self.max_snap_m = max_snap_m
+        #: Metres from each snapped point to its node, by the key path of its reference (maps in lat/lon).
+        self.snap_distances: dict[tuple, np.ndarray] = {}
         self._tree = None  # a scipy cKDTree, built (and scipy.spatial imported) on first use
 
     def node(self, value: Any, path: tuple) -> int:
@@ -55,13 +71,14 @@ class NodeResolver:
         if isinstance(value, dict):
             if set(value) != {"point"}:
                 raise ProblemError(f"expected a node or {{point: [lat, lon]}}, got {value!r}", path=path)
-            return int(self.nearest(np.array([self._point(value["point"], path + ("point",))]), path)[0])
+            return int(self.snap(np.array([self._point(value["point"], path + ("point",))]), path)[0])
         if self.ts.kind == "grid":
             return self._cell(value, path)
         return self._node_id(value, path)
 
-    def tagged(self, queries: list[TagQuery], path: tuple) -> list[np.ndarray]:
-        """For each tag query, the nodes nearest to its matching features."""
+    def tagged(self, queries: list[TagQuery], path: tuple, query_paths: list[tuple] | None = None) -> list[np.ndarray]:
+        """For each tag query, the nodes nearest to its matching features (snap distances
+        recorded under ``query_paths[i]``, else ``path``)."""
         source = self.ts.meta.get("source")
         if self.feature_reader is None or source is None:
             raise ProblemError(f"tag queries need an OSM or GraphML map, not a {self.ts.kind} environment", path=path)
@@ -72,7 +89,22 @@ class NodeResolver:
             for i, pts in zip(missing, found):
                 points[i] = pts
                 self._store_features(source, queries[i], pts)
-        return [self.nearest(pts, path) if len(pts) else np.zeros(0, dtype=np.int64) for pts in points]
+        return [self.snap(pts, where) for pts, where in zip(points, query_paths or [path] * len(points))]
+
+    def snap(self, points: np.ndarray, path: tuple) -> np.ndarray:
+        """:meth:`nearest`, recording each point's snap distance under ``path`` and warning
+        (:class:`SnapWarning`) about those farther than ``max_snap_m``."""
+        if not len(points):
+            return np.zeros(0, dtype=np.int64)
+        nodes = self.nearest(points, path)
+        if self.ts.meta.get("crs") == "EPSG:4326":
+            near = self.ts.pos[nodes]
+            metres = great_circle(points[:, 0], points[:, 1], near[:, 0], near[:, 1])
+            self.snap_distances[path] = np.concatenate([self.snap_distances.get(path, np.zeros(0)), metres])
+            far = np.flatnonzero(metres > self.max_snap_m)
+            if len(far):
+                warnings.warn(_far_message(points, metres, far, self.max_snap_m, path), SnapWarning, stacklevel=3)
+        return nodes
 
     def nearest(self, points: np.ndarray, path: tuple) -> np.ndarray:
         """Index of the node nearest to each ``[lat, lon]`` (or ``[y, x]``) point."""
@@ -137,6 +169,52 @@ class NodeResolver:
             self.cache.store(self._feature_key(source, query), {"points": np.asarray(points, dtype=np.float64)})
 
 
+def _far_message(points: np.ndarray, metres: np.ndarray, far: np.ndarray, limit: float, path: tuple) -> str:
+    where = ".".join(map(str, path))
+    worst = far[np.argmax(metres[far])]
+    point = f"[{points[worst, 0]:.6g}, {points[worst, 1]:.6g}]"
+    if len(points) == 1:
+        return (
+            f"{where}: {point} is {_distance(metres[worst])} from the nearest node of the map (max_snap_m: {limit:g})"
+        )
+    return (
+        f"{where}: {len(far)} of {len(points)} features are farther than {limit:g} m from the nearest node "
+        f"of the map (farthest {_distance(metres[worst])}, at {point})"
+    )
+
+
+def _distance(metres: float) -> str:
+    return f"{metres / 1000:.1f} km" if metres >= 1000 else f"{metres:.0f} m"
+
+
+def snap_summary(resolver: NodeResolver, ts: TransitionSystem, labels_path: tuple, start_path: tuple) -> dict:
+    """How far points and features were moved onto nodes, for the ``snapping`` section of the JSON.
+
+    ``{"max_snap_m": ..., "start": {"snap_distance_m": d}, "labels": {prop: {"features": k,
+    "nodes": n, "snap_distance_m": {"mean": ..., "max": ...}, "beyond_max": f}}}``; only snapped
+    references appear (a start or label given as a node id is not snapped).
+    """
+    summary: dict[str, Any] = {"max_snap_m": resolver.max_snap_m}
+    if start_path in resolver.snap_distances:
+        summary["start"] = {"snap_distance_m": round(float(resolver.snap_distances[start_path][0]), 2)}
+    by_prop: dict[str, list[np.ndarray]] = {}
+    for path, metres in resolver.snap_distances.items():
+        if path[: len(labels_path)] == labels_path and len(path) > len(labels_path):
+            by_prop.setdefault(path[len(labels_path)], []).append(metres)
+    labels = {}
+    for prop in sorted(by_prop):
+        metres = np.concatenate(by_prop[prop])
+        labels[prop] = {
+            "features": len(metres),
+            "nodes": len(ts.labels.get(prop, ())),
+            "snap_distance_m": {"mean": round(float(metres.mean()), 2), "max": round(float(metres.max()), 2)},
+            "beyond_max": int(np.sum(metres > resolver.max_snap_m)),
+        }
+    if labels:
+        summary["labels"] = labels
+    return summary
+
+
 def resolve_start(resolver: NodeResolver, value: Any, path: tuple) -> int:
     """The start node index; ``start:`` is required."""
     if value is None:
@@ -163,7 +241,7 @@ def resolve_labels(resolver: NodeResolver, spec: Any, path: tuple) -> dict[str, 
             else:
                 parts[prop].append(np.array([resolver.node(entry, where)], dtype=np.int64))
     if queries:
-        found = resolver.tagged([q for _, _, q in queries], path)
+        found = resolver.tagged([q for _, _, q in queries], path, [where for _, where, _ in queries])
         for (prop, where, query), nodes in zip(queries, found):
             if len(nodes) == 0:
                 warnings.warn(

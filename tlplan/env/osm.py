@@ -33,11 +33,14 @@ import osmium
 from tlplan.env.cache import GraphCache
 from tlplan.env.graphs import great_circle, largest_strong_component, strong_part
 from tlplan.env.spec import resolve_file
+from tlplan.env.speeds import chain_travel_times
 from tlplan.env.tags import TagQuery, matches, query_keys
-from tlplan.env.ts import TransitionSystem, csr_from_arcs
+from tlplan.env.ts import TransitionSystem, csr_from_arcs, select_arcs
 from tlplan.errors import EnvironmentLoadError, ProblemError
 
 NETWORK_TYPES = ("drive", "drive_service", "walk", "bike", "all", "all_public")
+#: What arc weights can be: metres, or seconds at free-flow speed.
+WEIGHTS = ("length", "travel_time")
 #: Seconds before an unanswered OpenStreetMap request counts as offline.
 REQUEST_TIMEOUT = 10
 # osmnx's values of the oneway tag (see osmnx.graph._add_paths).
@@ -54,16 +57,47 @@ def load_osm(spec: dict, base_dir: Path, cache: GraphCache, path: tuple = ("envi
             f"network_type must be one of {', '.join(NETWORK_TYPES)}, got {network_type!r}",
             path=path + ("network_type",),
         )
+    weight = spec.get("weight", "length")
+    if weight not in WEIGHTS:
+        raise ProblemError(f"weight must be one of {', '.join(WEIGHTS)}, got {weight!r}", path=path + ("weight",))
+    speeds, fallback_speed = _speeds(spec, path)
     if ("file" in spec) == ("place" in spec):
         raise ProblemError("give exactly one of file: (a local extract) or place: (downloaded)", path=path)
     if "place" in spec:
-        return download_place(spec["place"], network_type, cache, path + ("place",))
+        return download_place(spec["place"], network_type, cache, path + ("place",), weight, speeds, fallback_speed)
     file = resolve_file(spec["file"], base_dir, path + ("file",))
-    key = cache.key("osm", [file], network_type=network_type, osmnx=importlib.metadata.version("osmnx"))
-    return cache.transition_system(key, lambda: read_osm(file, network_type), source=str(file))
+    options = {"network_type": network_type, "weight": weight, "speeds": speeds, "fallback_speed": fallback_speed}
+    key = cache.key("osm", [file], osmnx=importlib.metadata.version("osmnx"), **options)
+    return cache.transition_system(
+        key, lambda: read_osm(file, network_type, weight, speeds, fallback_speed), source=str(file)
+    )
 
 
-def read_osm(file: Path, network_type: str = "drive") -> TransitionSystem:
+def _speeds(spec: dict, path: tuple) -> tuple[dict[str, float] | None, float | None]:
+    """The ``speeds:`` and ``fallback_speed:`` options (km/h), checked."""
+    speeds = spec.get("speeds") or {}
+    if not isinstance(speeds, dict):
+        raise ProblemError(f"speeds must map highway types to km/h, got {speeds!r}", path=path + ("speeds",))
+    for highway, value in speeds.items():
+        _check_speed(value, path + ("speeds", highway))
+    fallback = spec.get("fallback_speed")
+    if fallback is not None:
+        _check_speed(fallback, path + ("fallback_speed",))
+    return {str(k): float(v) for k, v in speeds.items()} or None, None if fallback is None else float(fallback)
+
+
+def _check_speed(value: object, path: tuple) -> None:
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not 0 < value < float("inf"):
+        raise ProblemError(f"expected a speed in km/h > 0, got {value!r}", path=path)
+
+
+def read_osm(
+    file: Path,
+    network_type: str = "drive",
+    weight: str = "length",
+    speeds: dict[str, float] | None = None,
+    fallback_speed: float | None = None,
+) -> TransitionSystem:
     """Build the street network of an OSM extract.
 
     Parameters
@@ -72,12 +106,20 @@ def read_osm(file: Path, network_type: str = "drive") -> TransitionSystem:
         ``.osm``, ``.osm.bz2`` or ``.osm.pbf``.
     network_type : str
         One of :data:`NETWORK_TYPES`, filtered as osmnx filters it.
+    weight : str
+        ``"length"`` (metres) or ``"travel_time"`` (seconds at free-flow speed,
+        :mod:`tlplan.env.speeds`): what the arc weights are.
+    speeds, fallback_speed
+        km/h per highway type for streets without ``maxspeed``, and for types
+        without any speed (osmnx's ``hwy_speeds`` and ``fallback``).
 
     Returns
     -------
     TransitionSystem
-        ``kind="osm"``, keys are OSM node ids, ``pos`` is ``[lat, lon]``,
-        lengths in metres; the largest strongly connected component, simplified.
+        ``kind="osm"``, keys are OSM node ids, ``pos`` is ``[lat, lon]``; the
+        largest strongly connected component, simplified.  Every arc keeps the
+        street geometry of the chain it replaced, its length in metres and
+        (when speeds are known) its travel time in seconds.
 
     Raises
     ------
@@ -90,13 +132,32 @@ def read_osm(file: Path, network_type: str = "drive") -> TransitionSystem:
     ways = [w for w in _highway_ways(file) if all(_holds(c, w.tags) for c in conditions)]
     if not ways:
         raise EnvironmentLoadError(f"{file}: no '{network_type}' streets in this extract")
-    ids, lat, lon, tails, heads = _segments(ways, network_type in bidirectional)
+    ids, lat, lon, tails, heads, seg_way = _segments(ways, network_type in bidirectional)
     keep = largest_strong_component(len(ids), tails, heads)
     arc_in = keep[tails] & keep[heads]
-    tails, heads = tails[arc_in], heads[arc_in]
+    tails, heads, seg_way = tails[arc_in], heads[arc_in], seg_way[arc_in]
     lengths = great_circle(lat[tails], lon[tails], lat[heads], lon[heads])
-    nodes, tails, heads, lengths = simplify(len(ids), tails, heads, lengths)
-    indptr, indices, weights = csr_from_arcs(len(nodes), tails, heads, lengths)
+    nodes, new_tails, new_heads, new_lengths, chain_ptr, chain = simplify(len(ids), tails, heads, lengths)
+    segment_tags = [ways[w].tags for w in seg_way[chain]]
+    try:
+        times = chain_travel_times(new_lengths, segment_tags, chain_ptr, speeds, fallback_speed)
+    except EnvironmentLoadError as exc:
+        if weight == "travel_time":
+            raise EnvironmentLoadError(f"{file}: {exc}") from None
+        times = None  # a length-weighted map without speed data reports no travel time
+    indptr, indices, weights, arcs = csr_from_arcs(
+        len(nodes), new_tails, new_heads, times if weight == "travel_time" else new_lengths, with_arcs=True
+    )
+    # The nodes between an arc's ends: the heads of its chain's segments but the last.
+    interior = np.ones(len(chain), dtype=bool)
+    interior[chain_ptr[1:] - 1] = False
+    between = heads[chain[interior]]
+    streets = {
+        "geometry_indptr": chain_ptr - np.arange(len(chain_ptr)),
+        "geometry_points": np.column_stack([lat[between], lon[between]]),
+        "arc_length_m": new_lengths,
+        "arc_time_s": times,
+    }
     return TransitionSystem(
         indptr,
         indices,
@@ -104,7 +165,8 @@ def read_osm(file: Path, network_type: str = "drive") -> TransitionSystem:
         keys=ids[nodes].tolist(),
         pos=np.column_stack([lat[nodes], lon[nodes]]),
         kind="osm",
-        meta={"source": str(file), "crs": "EPSG:4326", "network_type": network_type},
+        meta={"source": str(file), "crs": "EPSG:4326", "network_type": network_type, "weight": weight},
+        **select_arcs(streets, arcs),
     )
 
 
@@ -175,7 +237,7 @@ def _objects(file: Path, *filters: object, areas: bool = False) -> Iterator[osmi
 
 
 def _segments(ways: list[_Way], bidirectional: bool):
-    """Node ids/coordinates and the directed node-to-node segments of ``ways``."""
+    """Node ids/coordinates, the directed node-to-node segments of ``ways`` and the way of each."""
     refs, lat, lon, way_of, forward, backward = [], [], [], [], [], []
     for w, way in enumerate(ways):
         one_way = not bidirectional and (way.tags.get("oneway") in _ONEWAY or way.tags.get("junction") == "roundabout")
@@ -196,7 +258,7 @@ def _segments(ways: list[_Way], bidirectional: bool):
     two_way = np.array(backward)[w]
     tails = np.concatenate([u, v[two_way]])
     heads = np.concatenate([v, u[two_way]])
-    return ids, node_lat, node_lon, tails, heads
+    return ids, node_lat, node_lon, tails, heads, np.concatenate([w, w[two_way]])
 
 
 def simplify(n: int, tails: np.ndarray, heads: np.ndarray, lengths: np.ndarray):
@@ -215,16 +277,21 @@ def simplify(n: int, tails: np.ndarray, heads: np.ndarray, lengths: np.ndarray):
     tails, heads : ndarray of int64
         The contracted edges, renumbered into ``nodes``.
     lengths : ndarray of float64
+    chain_indptr, chain_segments : ndarray of int64
+        The input segments each contracted edge replaced, in the order of
+        travel: edge ``e``'s are ``chain_segments[chain_indptr[e]:chain_indptr[e + 1]]``
+        (indices into ``tails``/``heads``).
     """
     endpoint = _endpoints(n, tails, heads)
     order = np.lexsort((lengths, heads, tails))
     out_ptr = np.searchsorted(tails[order], np.arange(n + 1))
-    out_head, out_len = heads[order].tolist(), lengths[order].tolist()
+    out_head, out_len, out_seg = heads[order].tolist(), lengths[order].tolist(), order.tolist()
     ptr, is_end = out_ptr.tolist(), endpoint.tolist()
-    new_t, new_h, new_l = [], [], []
+    new_t, new_h, new_l, chain_ptr, chain = [], [], [], [0], []
     for u in np.flatnonzero(endpoint).tolist():
         for e in range(ptr[u], ptr[u + 1]):
             prev, cur, total = u, out_head[e], out_len[e]
+            chain.append(out_seg[e])
             for _ in range(n):  # a chain is at most n long; the bound guards against rings
                 if is_end[cur]:
                     break
@@ -233,15 +300,24 @@ def simplify(n: int, tails: np.ndarray, heads: np.ndarray, lengths: np.ndarray):
                 if nxt is None:
                     break
                 prev, cur, total = cur, out_head[nxt], total + out_len[nxt]
+                chain.append(out_seg[nxt])
             new_t.append(u)
             new_h.append(cur)
             new_l.append(total)
+            chain_ptr.append(len(chain))
     new_t, new_h = np.array(new_t, dtype=np.int64), np.array(new_h, dtype=np.int64)
     kept = np.zeros(n, dtype=bool)
     kept[new_t] = kept[new_h] = True
     nodes = np.flatnonzero(kept)
     renumber = np.cumsum(kept) - 1
-    return nodes, renumber[new_t], renumber[new_h], np.array(new_l, dtype=np.float64)
+    return (
+        nodes,
+        renumber[new_t],
+        renumber[new_h],
+        np.array(new_l, dtype=np.float64),
+        np.array(chain_ptr, dtype=np.int64),
+        np.array(chain, dtype=np.int64),
+    )
 
 
 def _endpoints(n: int, tails: np.ndarray, heads: np.ndarray) -> np.ndarray:
@@ -267,9 +343,11 @@ def _bidirectional_types() -> list[str]:
 def feature_points(source: str, queries: list[TagQuery]) -> list[np.ndarray]:
     """For each tag query, the ``[lat, lon]`` of the matching features of an OSM file.
 
-    Features are tagged nodes (at their location) and areas (closed ways and
-    multipolygon relations, at the mean of their outer ring's nodes); open
-    ways count at the mean of their nodes.
+    Features are tagged nodes (at their location), areas (closed ways and
+    multipolygon relations) and open ways, each at its shapely centroid in
+    longitude/latitude as osmnx places them (``features_from_*(...).centroid``):
+    an area's is the centroid of its surface (holes cut out), a way's the
+    length-weighted middle of its line.
     """
     keys = query_keys(queries)
     found: list[list[tuple[float, float]]] = [[] for _ in queries]
@@ -287,18 +365,41 @@ def feature_points(source: str, queries: list[TagQuery]) -> list[np.ndarray]:
 def _feature_point(obj: osmium.osm.OSMObject) -> tuple[float, float] | None:
     if obj.is_node():
         return (obj.location.lat, obj.location.lon) if obj.location.valid() else None
-    if obj.is_area():
-        locations = [n.location for ring in obj.outer_rings() for n in ring]
-    else:
-        locations = [n.location for n in obj.nodes]
-    locations = [loc for loc in locations if loc.valid()]
-    if not locations:
-        return None
-    return float(np.mean([loc.lat for loc in locations])), float(np.mean([loc.lon for loc in locations]))
+    import shapely  # lazy, with osmnx (which depends on it)
+
+    rings = [(outer, list(obj.inner_rings(outer))) for outer in obj.outer_rings()] if obj.is_area() else []
+    points = [_lon_lat(outer) for outer, _ in rings] if obj.is_area() else [_lon_lat(obj.nodes)]
+    try:
+        if obj.is_area():
+            shape = shapely.MultiPolygon([(_lon_lat(outer), [_lon_lat(i) for i in inners]) for outer, inners in rings])
+        else:
+            shape = shapely.LineString(points[0])
+        centroid = shape.centroid
+    except (ValueError, shapely.errors.GEOSException):  # too few nodes for a ring or a line
+        centroid = shapely.Point()
+    if centroid.is_empty:  # degenerate (all nodes at one place): their mean
+        coords = [c for ring in points for c in ring]
+        return (float(np.mean([c[1] for c in coords])), float(np.mean([c[0] for c in coords]))) if coords else None
+    return float(centroid.y), float(centroid.x)
 
 
-def download_place(place: object, network_type: str, cache: GraphCache, path: tuple) -> TransitionSystem:
+def _lon_lat(nodes) -> list[tuple[float, float]]:
+    return [(n.location.lon, n.location.lat) for n in nodes if n.location.valid()]
+
+
+def download_place(
+    place: object,
+    network_type: str,
+    cache: GraphCache,
+    path: tuple,
+    weight: str = "length",
+    speeds: dict[str, float] | None = None,
+    fallback_speed: float | None = None,
+) -> TransitionSystem:
     """The street network of a named place, downloaded by osmnx (with osmnx's HTTP cache).
+
+    Speeds and travel times are osmnx's own (``add_edge_speeds``,
+    ``add_edge_travel_times``); arcs keep osmnx's edge geometry.
 
     osmnx's cache lives in ``<cache dir>/osmnx``, so a place downloaded once
     loads offline later.  Without a network the request fails within
@@ -327,7 +428,12 @@ def download_place(place: object, network_type: str, cache: GraphCache, path: tu
             raise EnvironmentLoadError(
                 f"OpenStreetMap has no usable '{network_type}' network for {place!r}: {exc}"
             ) from exc
-    ts = strong_part(ts_from_networkx(graph, "length", source=f"place:{place}"))
+        try:
+            osmnx.add_edge_travel_times(osmnx.add_edge_speeds(graph, hwy_speeds=speeds, fallback=fallback_speed))
+        except (ValueError, KeyError) as exc:  # no maxspeed (or no highway) anywhere and no speeds given
+            if weight == "travel_time":
+                raise EnvironmentLoadError(f"place:{place}: {exc} (give speeds: or fallback_speed:)") from exc
+    ts = strong_part(ts_from_networkx(graph, weight, source=f"place:{place}"))
     ts.kind = "osm"
     ts.meta.update(crs="EPSG:4326", network_type=network_type)
     return ts

@@ -35,6 +35,18 @@ class TransitionSystem:
         ``"grid"``, ``"osm"``, ``"graphml"`` or ``"dimacs"``.
     meta : dict
         Loader-specific facts (grid shape and obstacles, CRS, source file...).
+    geometry_indptr, geometry_points : ndarray, optional
+        Street geometry of maps whose arcs stand for chains of road segments
+        (OSM): the points *between* the tail and the head of arc ``e`` are
+        ``geometry_points[geometry_indptr[e]:geometry_indptr[e + 1]]``, in the
+        order of travel, in the same coordinates as ``pos``.  ``None`` when arcs
+        are straight.
+    arc_length_m, arc_time_s : ndarray of float64, shape (m,), optional
+        Each arc's length in metres and free-flow travel time in seconds (OSM);
+        ``weights`` is one of them.
+    snapping : dict
+        How far the start and the label features were moved onto nodes
+        (:func:`tlplan.env.labels.snap_summary`; maps in lat/lon only).
     """
 
     indptr: np.ndarray
@@ -46,6 +58,11 @@ class TransitionSystem:
     start: int = 0
     kind: str = "graph"
     meta: dict = field(default_factory=dict)
+    geometry_indptr: np.ndarray | None = None
+    geometry_points: np.ndarray | None = None
+    arc_length_m: np.ndarray | None = None
+    arc_time_s: np.ndarray | None = None
+    snapping: dict = field(default_factory=dict)
 
     @property
     def n_nodes(self) -> int:
@@ -67,6 +84,27 @@ class TransitionSystem:
         """Arc heads and lengths leaving node ``i`` (without the implicit self-loop)."""
         lo, hi = self.indptr[i], self.indptr[i + 1]
         return self.indices[lo:hi], self.weights[lo:hi]
+
+    def arc_index(self, i: int, j: int) -> int:
+        """The index of the arc ``i -> j``; ``KeyError`` if there is none (arcs are unique per pair)."""
+        lo, hi = int(self.indptr[i]), int(self.indptr[i + 1])
+        k = lo + int(np.searchsorted(self.indices[lo:hi], j))
+        if k == hi or self.indices[k] != j:
+            raise KeyError((i, j))
+        return k
+
+    def path_points(self, nodes: Sequence[int]) -> np.ndarray:
+        """The coordinates (as ``pos``) of a walk through ``nodes``, following the street
+        geometry of each arc; waiting (a repeated node) adds nothing.  Shape ``(k, 2)``."""
+        points = [self.pos[nodes[0]]] if len(nodes) else []
+        for i, j in zip(nodes[:-1], nodes[1:]):
+            if i == j:
+                continue
+            if self.geometry_indptr is not None:
+                e = self.arc_index(i, j)
+                points.extend(self.geometry_points[self.geometry_indptr[e] : self.geometry_indptr[e + 1]])
+            points.append(self.pos[j])
+        return np.array(points, dtype=np.float64).reshape(-1, 2)
 
     def label_of(self, i: int) -> frozenset[str]:
         """The set of propositions that hold at node ``i``."""
@@ -101,28 +139,70 @@ def _contains(sorted_nodes: np.ndarray, i: int) -> bool:
     return bool(j < len(sorted_nodes) and sorted_nodes[j] == i)
 
 
-def csr_from_arcs(n: int, tails: np.ndarray, heads: np.ndarray, lengths: np.ndarray):
+def csr_from_arcs(n: int, tails: np.ndarray, heads: np.ndarray, lengths: np.ndarray, *, with_arcs: bool = False):
     """Build CSR arrays from arc lists, keeping the shortest of parallel arcs and
     dropping self-loops (the search adds zero-cost waiting itself).
 
     Returns ``(indptr, indices, weights)``; arcs of a node are sorted by head,
     which makes expansion order, and so tie-breaking, deterministic.  Arcs that
-    come sorted (as files written from a CSR do) are not sorted again.
+    come sorted (as files written from a CSR do) are not sorted again.  With
+    ``with_arcs=True`` also the index (into the input lists) of each kept arc,
+    so that per-arc data can follow it (:func:`select_arcs`).
     """
     tails, heads = np.asarray(tails, dtype=np.int64), np.asarray(heads, dtype=np.int64)
     lengths = np.asarray(lengths, dtype=np.float64)
     code = tails * n + heads  # one sort key: (tail, head)
+    arcs = np.arange(len(code)) if with_arcs else None
     if not (keep := tails != heads).all():
         code, lengths = code[keep], lengths[keep]
+        arcs = arcs[keep] if with_arcs else None
     del tails, heads, keep
-    if len(code) > 1 and np.any(code[1:] < code[:-1]):
+    if with_arcs:  # the shortest parallel arc first, so that its index is the one kept
+        order = np.lexsort((lengths, code))
+        code, lengths, arcs = code[order], lengths[order], arcs[order]
+    elif len(code) > 1 and np.any(code[1:] < code[:-1]):
         order = np.argsort(code, kind="stable")
         code, lengths = code[order], lengths[order]
         del order
     if len(code) > 1 and np.any(parallel := code[1:] == code[:-1]):
         first = np.flatnonzero(np.concatenate([[True], ~parallel]))
         code, lengths = code[first], np.minimum.reduceat(lengths, first)
+        arcs = arcs[first] if with_arcs else None
     tails, heads = np.divmod(code, n) if n else (code, code)
     indptr = np.zeros(n + 1, dtype=np.int64)
     np.cumsum(np.bincount(tails, minlength=n), out=indptr[1:])
-    return indptr, heads.astype(np.int32), lengths
+    csr = indptr, heads.astype(np.int32), lengths
+    return (*csr, arcs) if with_arcs else csr
+
+
+#: The optional per-arc fields of a :class:`TransitionSystem` (street geometry, lengths, times).
+ARC_FIELDS = ("geometry_indptr", "geometry_points", "arc_length_m", "arc_time_s")
+
+
+def arc_fields(ts: TransitionSystem) -> dict[str, np.ndarray]:
+    """The per-arc fields ``ts`` has (those not ``None``), by name."""
+    return {name: getattr(ts, name) for name in ARC_FIELDS if getattr(ts, name) is not None}
+
+
+def select_arcs(fields: dict[str, np.ndarray], arcs: np.ndarray) -> dict[str, np.ndarray]:
+    """Per-arc fields (as :func:`arc_fields`) of the arcs ``arcs`` (indices, in their new order)."""
+    out = {name: fields[name][arcs] for name in ("arc_length_m", "arc_time_s") if fields.get(name) is not None}
+    if fields.get("geometry_indptr") is not None:
+        out["geometry_indptr"], out["geometry_points"] = take_ragged(
+            fields["geometry_indptr"], fields["geometry_points"], arcs
+        )
+    return out
+
+
+def take_ragged(indptr: np.ndarray, values: np.ndarray, rows: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Rows ``rows`` of a ragged array (row ``r`` is ``values[indptr[r]:indptr[r + 1]]``), as a new
+    ``(indptr, values)`` pair.
+
+    >>> take_ragged(np.array([0, 1, 3]), np.array([7, 8, 9]), np.array([1, 0]))
+    (array([0, 2, 3]), array([8, 9, 7]))
+    """
+    sizes = np.diff(indptr)[rows]
+    new_indptr = np.zeros(len(rows) + 1, dtype=np.int64)
+    np.cumsum(sizes, out=new_indptr[1:])
+    starts = np.repeat(indptr[rows] - new_indptr[:-1], sizes)
+    return new_indptr, values[starts + np.arange(new_indptr[-1])]

@@ -1,9 +1,11 @@
 """A plan on a road map as GeoJSON (RFC 7946), for QGIS or geojson.io.
 
-One FeatureCollection: the trajectory (a LineString, one position per
-trajectory entry, ``[lon, lat]``), the start, every labelled node (a Point with
-its propositions) and every relaxation (a Point with the rule and its cost).
-Each feature's ``kind`` property says which.
+One FeatureCollection: the trajectory (a LineString ``[lon, lat]`` along the
+streets: every trajectory node and, between them, the street geometry of each
+arc, so its geodesic length is the route's length), the start, every labelled
+node (a Point with its propositions) and every relaxation (a Point with the
+rule and its cost).  Each feature's ``kind`` property says which.  Features of
+OpenStreetMap data carry its attribution (ODbL).
 """
 
 from __future__ import annotations
@@ -14,6 +16,14 @@ from tlplan.env.ts import TransitionSystem
 from tlplan.errors import SolutionError, TlplanError
 from tlplan.report.output import write_atomic
 from tlplan.report.solution import dumps, json_key
+
+#: The attribution the ODbL asks for wherever OpenStreetMap data is shown.
+OSM_ATTRIBUTION = "© OpenStreetMap contributors (ODbL)"
+
+
+def attribution(ts: TransitionSystem) -> str | None:
+    """The data attribution a map needs (OpenStreetMap's), or ``None``."""
+    return OSM_ATTRIBUTION if ts.kind == "osm" else None
 
 
 class GeoJSONError(TlplanError):
@@ -84,12 +94,13 @@ def feature_collection(planning, doc: dict) -> dict:
         features.append(
             _feature(
                 "LineString",
-                [lon_lat(ts, i) for i in steps],
+                [[float(lon), float(lat)] for lat, lon in ts.path_points(steps)],
                 kind="trajectory",
                 problem=doc.get("problem"),
                 status=doc.get("status"),
                 heuristic=doc.get("heuristic"),
                 cost=doc.get("cost"),
+                **({"route": doc["route"]} if doc.get("route") else {}),
             )
         )
     features.append(_feature("Point", lon_lat(ts, ts.start), kind="start", node=json_key(ts.keys[ts.start])))
@@ -99,6 +110,10 @@ def feature_collection(planning, doc: dict) -> dict:
         )
     for relaxation, i in zip(doc.get("relaxations") or [], relaxation_indices(doc, steps)):
         features.append(_feature("Point", lon_lat(ts, i), kind="relaxation", **relaxation))
+    credit = attribution(ts)
+    if credit is not None:
+        for feature in features:
+            feature["properties"]["attribution"] = credit
     return {"type": "FeatureCollection", "features": features}
 
 

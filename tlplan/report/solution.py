@@ -46,6 +46,19 @@ def sorted_letter(props) -> list[str]:
     return sorted(props)
 
 
+def route_summary(ts: TransitionSystem, trajectory: list[int]) -> dict:
+    """What the arc weights are and the route's length (m) and travel time (s), on maps that know them."""
+    if ts.arc_length_m is None:
+        return {}
+    arcs = [ts.arc_index(i, j) for i, j in zip(trajectory[:-1], trajectory[1:]) if i != j]
+    time_s = None if ts.arc_time_s is None else round(float(ts.arc_time_s[arcs].sum()), 3)
+    return {
+        "weight": ts.meta.get("weight", "length"),
+        "length_m": round(float(ts.arc_length_m[arcs].sum()), 3),
+        "travel_time_s": time_s,
+    }
+
+
 def describe_path(planning, result: SearchResult) -> dict:
     """Trajectory, relaxations used, words and the cost split of a found path."""
     ts, pa = planning.ts, planning.pa
@@ -74,8 +87,10 @@ def describe_path(planning, result: SearchResult) -> dict:
                 }
             )
     lam = planning.task.lam
+    route = route_summary(ts, trajectory)
     return {
         "cost": {"total": travel + lam * penalty, "travel": travel, "penalty": penalty},
+        **({"route": route} if route else {}),
         "trajectory": [{"node": json_key(ts.keys[i]), "pos": json_pos(ts, i)} for i in trajectory],
         "relaxations": relaxations,
         "spec_word": spec_word,
@@ -102,6 +117,8 @@ def solution_document(
         doc.update(describe_path(planning, result))
     else:
         doc.update({"cost": None, "trajectory": [], "relaxations": [], "spec_word": [], "robot_word": []})
+    if planning.ts.snapping:
+        doc["snapping"] = planning.ts.snapping
     doc["stats"] = _stats(planning, result, peak_rss_mb)
     return doc
 
