@@ -73,7 +73,7 @@ def test_misspelt_environment_kind(files, base):
     msg = files.error(base.replace("  grid:", "  gird:"))
     assert msg == (
         "problem.yaml:3: environment: unknown key 'gird' (did you mean 'grid'? expected one of: "
-        "grid, start, labels, random_labels, osm, graphml, dimacs)"
+        "grid, start, labels, random_labels, osm, max_snap_m, graphml, dimacs)"
     )
 
 
@@ -353,7 +353,7 @@ def test_osm_file_relative_to_problem(files, tmp_path):
         "problems/p.yaml",
     )
     p = load_problem("problems/p.yaml")
-    assert p.environment["osm"] == {"file": "../maps/li.osm.pbf", "network_type": "drive"}
+    assert p.environment["osm"] == {"file": "../maps/li.osm.pbf", "network_type": "drive", "weight": "length"}
     assert p.files == {("environment", "osm", "file"): (tmp_path / "maps" / "li.osm.pbf").resolve()}
     assert p.environment["labels"]["fuel"] == [{"tags": {"amenity": "fuel"}}]
     assert p.environment["start"] == {"point": [47.14, 9.52]}
@@ -562,3 +562,22 @@ def test_huge_numbers(files, base):
     assert msg.startswith("problem.yaml:10: lambda: expected a number >= 0, got 1000")
     msg = files.error(base.replace("lambda: 1.0", "lambda: 1" + "0" * 5000))
     assert msg.startswith("problem.yaml:10: malformed YAML: cannot read '1000")
+
+
+def test_osm_weights_speeds_and_snap_threshold(files, tmp_path):
+    (tmp_path / "li.osm.pbf").write_bytes(b"")
+    text = """\
+        environment:
+          osm: {file: li.osm.pbf, weight: travel_time, speeds: {residential: 30}, fallback_speed: 50}
+          start: {point: [47.14, 9.52]}
+          max_snap_m: 100
+        formula: F a
+        """
+    files.write(text, "p.yaml")
+    p = load_problem("p.yaml")
+    assert p.environment["osm"]["weight"] == "travel_time" and p.environment["max_snap_m"] == 100
+    assert p.environment["osm"]["speeds"] == {"residential": 30}
+    msg = files.error(text.replace("travel_time", "fastest"))
+    assert "environment.osm.weight" in msg and "length" in msg and "travel_time" in msg
+    assert "a speed in km/h" in files.error(text.replace("residential: 30", "residential: fast"))
+    assert "max_snap_m" in files.error(text.replace("max_snap_m: 100", "max_snap_m: -1"))
