@@ -137,3 +137,31 @@ def test_restrict_ignores_unknown_names():
     a = bdd.var("a")
     assert bdd.restrict(a, {"x": True}) == a
     assert bdd.restrict(a, {"a": False}) == FALSE
+
+
+@settings(max_examples=150, deadline=None)
+@given(expressions)
+def test_cover_is_an_irredundant_sum_of_products(e):
+    bdd, u = built(e)
+    cubes = [bdd.cube({bdd.names[lit // 2]: lit % 2 == 0 for lit in c}) for c in bdd.cover(u)]
+    assert bdd.disjoin(cubes) == u
+    for i, cube in enumerate(cubes):
+        assert bdd.disjoin(cubes[:i] + cubes[i + 1 :]) != u  # no cube can go
+        literals = bdd.cover(u)[i]
+        for lit in literals:  # and no literal: the cube would leave u
+            kept = {bdd.names[m // 2]: m % 2 == 0 for m in literals if m != lit}
+            assert bdd.apply_and(bdd.cube(kept), bdd.apply_not(u)) != FALSE
+    assert bdd.printer()(u) == bdd.to_str(u)
+
+
+def test_thousands_of_variables_need_no_deep_recursion():
+    bdd = BDD()
+    names = [f"p{i}" for i in range(3000)]
+    conj = bdd.conjoin(bdd.var(n) for n in names)
+    disj = bdd.disjoin(bdd.literal(n, False) for n in names)
+    assert bdd.apply_not(conj) == disj
+    assert bdd.apply_or(conj, disj) == TRUE
+    assert bdd.restrict(conj, {"p0": True, "p2999": True}) == bdd.conjoin(bdd.var(n) for n in names[1:-1])
+    assert bdd.to_str(conj) == " & ".join(names)
+    assert bdd.to_str(disj) == " | ".join("!" + n for n in names)
+    assert len(bdd.cubes(disj)) == 3000

@@ -29,6 +29,10 @@ TRUE = 1
 # The level of the two terminals: below every variable.
 _TERMINAL_LEVEL = 1 << 30
 
+# Up to this many variables the connectives recurse (one frame per variable,
+# well inside Python's limit, and faster); beyond it they use an explicit stack.
+RECURSIVE_VARIABLES = 256
+
 
 class BDD:
     """A manager of hash-consed BDD nodes over named variables.
@@ -49,6 +53,8 @@ class BDD:
         self._and_cache: dict[tuple[int, int], int] = {}
         self._or_cache: dict[tuple[int, int], int] = {}
         self._not_cache: dict[int, int] = {}
+        self._isop_cache: dict[tuple[int, int], tuple[int, tuple]] = {}
+        self._cover_cache: dict[int, tuple[tuple[int, ...], ...]] = {}
         self.names: list[str] = []
         self._index: dict[str, int] = {}
 
@@ -106,7 +112,13 @@ class BDD:
         return self._apply(u, v, TRUE, self._or_cache)
 
     def _apply(self, u: int, v: int, zero: int, cache: dict[tuple[int, int], int]) -> int:
-        """``u & v`` (``zero`` false) or ``u | v`` (``zero`` true): the absorbing constant."""
+        """``u & v`` (``zero`` false) or ``u | v`` (``zero`` true): the absorbing constant.
+
+        The recursion is one frame per variable; with more variables than
+        :data:`RECURSIVE_VARIABLES` the same algorithm runs on an explicit stack.
+        """
+        if len(self.names) > RECURSIVE_VARIABLES:
+            return self._apply_on_stack(u, v, zero, cache)
         if u == zero or v == zero:
             return zero
         if u == 1 - zero or u == v:
@@ -126,30 +138,88 @@ class BDD:
             cache[key] = r
         return r
 
+    def _apply_on_stack(self, u: int, v: int, zero: int, cache: dict[tuple[int, int], int]) -> int:
+        """:meth:`_apply` without recursion: pairs to compute, then a marker
+        that builds the node from its two results."""
+        one = 1 - zero
+        levels, lows, highs = self._level, self._low, self._high
+        todo: list[tuple] = [(u, v)]
+        results: list[int] = []
+        while todo:
+            item = todo.pop()
+            if len(item) == 3:  # both cofactors are done
+                key, level, _ = item
+                high = results.pop()
+                r = cache[key] = self._mk(level, results.pop(), high)
+                results.append(r)
+                continue
+            u, v = item
+            if u == zero or v == zero:
+                results.append(zero)
+            elif u == one or u == v:
+                results.append(v)
+            elif v == one:
+                results.append(u)
+            else:
+                key = (u, v) if u < v else (v, u)
+                r = cache.get(key)
+                if r is not None:
+                    results.append(r)
+                    continue
+                lu, lv = levels[u], levels[v]
+                level = min(lu, lv)
+                u0, u1 = (lows[u], highs[u]) if lu == level else (u, u)
+                v0, v1 = (lows[v], highs[v]) if lv == level else (v, v)
+                todo += ((key, level, None), (u1, v1), (u0, v0))
+        return results[0]
+
     def apply_not(self, u: int) -> int:
         if u <= TRUE:
             return 1 - u
         r = self._not_cache.get(u)
         if r is None:
-            r = self._mk(self._level[u], self.apply_not(self._low[u]), self.apply_not(self._high[u]))
-            self._not_cache[u] = r
-            self._not_cache[r] = u
-        return r
+            for w in self._postorder(u, self._not_cache):
+                r = self._mk(self._level[w], self._negated(self._low[w]), self._negated(self._high[w]))
+                self._not_cache[w] = r
+                self._not_cache[r] = w
+        return self._not_cache[u]
+
+    def _negated(self, w: int) -> int:
+        return 1 - w if w <= TRUE else self._not_cache[w]
+
+    def _postorder(self, u: int, done: Mapping[int, object]) -> list[int]:
+        """The inner nodes below ``u`` (itself included) that are not in ``done``,
+        children before parents, without recursion."""
+        order: list[int] = []
+        seen: set[int] = set()
+        stack = [(u, False)]
+        while stack:
+            w, expanded = stack.pop()
+            if expanded:
+                order.append(w)
+            elif w > TRUE and w not in seen and w not in done:
+                seen.add(w)
+                stack += ((w, True), (self._high[w], False), (self._low[w], False))
+        return order
 
     def implies(self, u: int, v: int) -> int:
         return self.apply_or(self.apply_not(u), v)
 
     def conjoin(self, us: Iterable[int]) -> int:
-        r = TRUE
-        for u in us:
-            r = self.apply_and(r, u)
-        return r
+        return self._balanced(list(us), self.apply_and, TRUE)
 
     def disjoin(self, us: Iterable[int]) -> int:
-        r = FALSE
-        for u in us:
-            r = self.apply_or(r, u)
-        return r
+        return self._balanced(list(us), self.apply_or, FALSE)
+
+    @staticmethod
+    def _balanced(us: list[int], combine, unit: int) -> int:
+        """Combine pairwise, round by round: ``n log n`` node work for a long
+        list in variable order, where a left fold rebuilds a chain ``n`` times."""
+        if not us:
+            return unit
+        while len(us) > 1:
+            us = [combine(us[i], us[i + 1]) if i + 1 < len(us) else us[i] for i in range(0, len(us), 2)]
+        return us[0]
 
     # -- queries -----------------------------------------------------------
 
@@ -161,22 +231,16 @@ class BDD:
         'b'
         """
         fixed = {self._index[n]: bool(val) for n, val in assignment.items() if n in self._index}
-        memo: dict[int, int] = {}
-
-        def go(w: int) -> int:
-            if w <= TRUE:
-                return w
-            r = memo.get(w)
-            if r is None:
-                level = self._level[w]
-                if level in fixed:
-                    r = go(self._high[w] if fixed[level] else self._low[w])
-                else:
-                    r = self._mk(level, go(self._low[w]), go(self._high[w]))
-                memo[w] = r
-            return r
-
-        return go(u) if fixed else u
+        if not fixed:
+            return u
+        memo: dict[int, int] = {FALSE: FALSE, TRUE: TRUE}
+        for w in self._postorder(u, memo):
+            level, low, high = self._level[w], memo[self._low[w]], memo[self._high[w]]
+            if level in fixed:
+                memo[w] = high if fixed[level] else low
+            else:
+                memo[w] = self._mk(level, low, high)
+        return memo[u]
 
     def evaluate(self, u: int, letter: Iterable[str]) -> bool:
         """The value of ``u`` when exactly the propositions of ``letter`` hold."""
@@ -206,47 +270,160 @@ class BDD:
         [{'a': True}, {'a': False, 'b': True}]
         """
         out: list[dict[str, bool]] = []
-
-        def walk(w: int, path: dict[str, bool]) -> None:
+        stack: list[tuple[int, dict[str, bool]]] = [(u, {})]
+        while stack:
+            w, path = stack.pop()
             if w == TRUE:
-                out.append(dict(path))
+                out.append(path)
             elif w != FALSE:
                 name = self.names[self._level[w]]
-                for value, child in ((True, self._high[w]), (False, self._low[w])):
-                    path[name] = value
-                    walk(child, path)
-                    del path[name]
-
-        walk(u, {})
+                stack += ((self._low[w], {**path, name: False}), (self._high[w], {**path, name: True}))
         return out
 
     def to_str(self, u: int, rename: Mapping[str, str] | None = None) -> str:
         """A Spot-style guard: ``true``, ``false`` or a DNF such as ``a & !b | c``.
 
-        The cubes are those of :meth:`cubes` after dropping literals that the
-        rest of the cube makes redundant, so ``a | b`` prints as ``a | b``.
-        ``rename`` maps variable names to the text printed for them.
+        The cubes are an irredundant sum of products (:meth:`cover`): no cube
+        and no literal can be dropped.  Shorter cubes come first, then cubes
+        in variable order.  ``rename`` maps variable names to the text printed
+        for them.  To print many guards, :meth:`printer` is faster.
         """
-        if u <= TRUE:
-            return "true" if u == TRUE else "false"
-        terms = []
-        for cube in self._prime_cover(u):
-            names = sorted(cube, key=self._index.__getitem__)
-            shown = [rename[n] if rename else n for n in names]
-            terms.append(" & ".join(t if cube[n] else "!" + t for n, t in zip(names, shown)))
-        return " | ".join(terms)
+        return self.printer(rename)(u)
 
-    def _prime_cover(self, u: int) -> list[dict[str, bool]]:
-        """The cubes of ``u``, each shrunk while it stays inside ``u`` (fewer literals to read)."""
-        cover = []
-        for cube in self.cubes(u):
-            for name in list(cube):
-                value = cube.pop(name)
-                if self.apply_and(self.cube(cube), self.apply_not(u)) != FALSE:
-                    cube[name] = value
-            if cube not in cover:
-                cover.append(cube)
-        return cover
+    def printer(self, rename: Mapping[str, str] | None = None, conjunction: str = " & "):
+        """A function printing guards as :meth:`to_str` does, each node once.
+
+        >>> bdd = BDD(); show = bdd.printer({"a": "0", "b": "1"}, conjunction="&")
+        >>> show(bdd.apply_and(bdd.var("a"), bdd.apply_not(bdd.var("b"))))
+        '0&!1'
+        """
+        texts: dict[int, str] = {FALSE: "false", TRUE: "true"}
+        one_cube: set[int] = {TRUE}  # the nodes whose cover is a single cube
+        literals: dict[int, str] = {}
+
+        def literal(lit: int) -> str:
+            text = literals.get(lit)
+            if text is None:
+                name = self.names[lit // 2]
+                name = rename.get(name, name) if rename else name
+                text = literals[lit] = "!" + name if lit % 2 else name
+            return text
+
+        def from_cover(w: int) -> str:
+            cubes = self.cover(w)
+            if len(cubes) == 1:
+                one_cube.add(w)
+            return " | ".join(conjunction.join(map(literal, cube)) for cube in cubes)
+
+        def show(u: int) -> str:
+            # Most guards are l & rest or l | rest with a literal l on top, and
+            # share their rests: print each rest once and prefix it, so a node
+            # costs one concatenation.
+            chain, w = [], u
+            while w not in texts and self._one_sided(w) is not None:
+                chain.append(w)
+                w = self._one_sided(w)[2]
+            if w not in texts:
+                texts[w] = from_cover(w)
+            for node in reversed(chain):
+                lit, is_cube, rest = self._one_sided(node)
+                if not is_cube:
+                    texts[node] = literal(lit) + " | " + texts[rest]
+                elif rest == TRUE or rest in one_cube:
+                    texts[node] = literal(lit) if rest == TRUE else literal(lit) + conjunction + texts[rest]
+                    one_cube.add(node)
+                else:
+                    texts[node] = from_cover(node)
+            return texts[u]
+
+        return show
+
+    def cover(self, u: int) -> tuple[tuple[int, ...], ...]:
+        """An irredundant sum of products of ``u`` (Minato–Morreale, as Spot prints guards).
+
+        Each cube is a tuple of literals ``2 * level + negated`` in variable
+        order; cubes are sorted by length, then by their literals.  Computed
+        once per node, so printing an automaton costs time linear in its size
+        however many edges share a guard.
+        """
+        cubes = self._cover_cache.get(u)
+        if cubes is None:
+            cubes = self._cover_cache[u] = tuple(sorted(self._isop(u, u)[1], key=lambda c: (len(c), c)))
+        return cubes
+
+    def _isop(self, lower: int, upper: int) -> tuple[int, tuple[tuple[int, ...], ...]]:
+        """``(f, cubes)``: an irredundant cover ``cubes`` of some ``f`` with
+        ``lower <= f <= upper``, without recursion (one frame per variable
+        would not do for thousands of propositions).
+
+        Minato–Morreale: on the top variable ``x``, cover what only the
+        ``!x`` side needs, what only the ``x`` side needs, then the rest
+        without ``x``.
+        """
+        memo = self._isop_cache
+        results: list[tuple[int, tuple]] = []
+        todo: list[tuple] = [("solve", lower, upper)]
+        while todo:
+            step = todo.pop()
+            if step[0] == "solve":
+                _, lo, up = step
+                if lo == FALSE:
+                    results.append((FALSE, ()))
+                elif up == TRUE:
+                    results.append((TRUE, ((),)))
+                elif (lo, up) in memo:
+                    results.append(memo[lo, up])
+                elif lo == up and self._one_sided(lo) is not None:
+                    todo += (("prefix", lo), ("solve",) + (self._one_sided(lo)[2],) * 2)
+                else:
+                    level = min(self._level[lo], self._level[up])
+                    lo0, lo1 = self._cofactors(lo, level)
+                    up0, up1 = self._cofactors(up, level)
+                    todo += (
+                        ("sides", lo, up, level, lo0, lo1, up0, up1),
+                        ("solve", self.apply_and(lo1, self.apply_not(up0)), up1),
+                        ("solve", self.apply_and(lo0, self.apply_not(up1)), up0),
+                    )
+            elif step[0] == "sides":
+                _, lo, up, level, lo0, lo1, up0, up1 = step
+                side1 = results.pop()
+                side0 = results.pop()
+                rest = self.apply_or(
+                    self.apply_and(lo0, self.apply_not(side0[0])), self.apply_and(lo1, self.apply_not(side1[0]))
+                )
+                todo += (("join", lo, up, level, side0, side1), ("solve", rest, self.apply_and(up0, up1)))
+            elif step[0] == "prefix":
+                lo = step[1]
+                literal, is_cube, _ = self._one_sided(lo)
+                below = results.pop()[1]
+                cubes = tuple((literal, *c) for c in below) if is_cube else ((literal,), *below)
+                memo[lo, lo] = (lo, cubes)
+                results.append(memo[lo, lo])
+            else:
+                _, lo, up, level, side0, side1 = step
+                rest = results.pop()
+                x, not_x = self._mk(level, FALSE, TRUE), self._mk(level, TRUE, FALSE)
+                f = self.apply_or(self.apply_or(self.apply_and(not_x, side0[0]), self.apply_and(x, side1[0])), rest[0])
+                cubes = (
+                    tuple((2 * level + 1, *c) for c in side0[1]) + tuple((2 * level, *c) for c in side1[1]) + rest[1]
+                )
+                memo[lo, up] = (f, cubes)
+                results.append((f, cubes))
+        return results[0]
+
+    def _one_sided(self, u: int) -> tuple[int, bool, int] | None:
+        """For ``u = l & g`` or ``u = l | g`` with a literal ``l`` on top (most
+        guards): ``(l, True for &, g)``; None for other nodes.  Their cover is
+        ``l`` prefixed to each cube of ``g``, or the cube ``l`` then ``g``'s."""
+        low, high, level = self._low[u], self._high[u], self._level[u]
+        if FALSE in (low, high):
+            return (2 * level, True, high) if low == FALSE else (2 * level + 1, True, low)
+        if TRUE in (low, high):
+            return (2 * level, False, low) if high == TRUE else (2 * level + 1, False, high)
+        return None
+
+    def _cofactors(self, u: int, level: int) -> tuple[int, int]:
+        return (self._low[u], self._high[u]) if self._level[u] == level else (u, u)
 
     def node_count(self) -> int:
         """How many nodes the manager holds (terminals included)."""

@@ -59,7 +59,7 @@ def dfa_to_hoa(dfa: DFA, name: str | None = None) -> str:
     for s in dfa.accepting:
         if dfa.out(s) != [(TRUE, s)]:
             raise AutomatonError(f"cannot write state {s} as HOA: accepting states must be absorbing")
-    index = {p: str(i) for i, p in enumerate(dfa.ap)}
+    label = _hoa_labels(dfa.bdd, {p: str(i) for i, p in enumerate(dfa.ap)})
     lines = ["HOA: v1"]
     if name is not None:
         lines.append(f"name: {_quote(name)}")
@@ -74,7 +74,7 @@ def dfa_to_hoa(dfa: DFA, name: str | None = None) -> str:
     ]
     for s in range(dfa.n_states):
         lines.append(f"State: {s}" + (" {0}" if s in dfa.accepting else ""))
-        lines += [f"[{_hoa_label(dfa.bdd, g, index)}] {d}" for g, d in dfa.out(s)]
+        lines += [f"[{label(g)}] {d}" for g, d in dfa.out(s)]
     lines.append("--END--")
     return "\n".join(lines) + "\n"
 
@@ -83,10 +83,10 @@ def _quote(text: str) -> str:
     return '"' + text.replace("\\", "\\\\").replace('"', '\\"') + '"'
 
 
-def _hoa_label(bdd: BDD, guard: int, index: dict[str, str]) -> str:
-    if guard in (TRUE, FALSE):
-        return "t" if guard == TRUE else "f"
-    return bdd.to_str(guard, rename=index).replace(" & ", "&")
+def _hoa_labels(bdd: BDD, index: dict[str, str]):
+    """Guards as HOA labels (``t``, ``f``, ``0&!1 | 2``), each BDD node printed once."""
+    show = bdd.printer(index, conjunction="&")
+    return lambda guard: "t" if guard == TRUE else "f" if guard == FALSE else show(guard)
 
 
 # -- reader ------------------------------------------------------------------

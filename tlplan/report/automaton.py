@@ -63,60 +63,69 @@ def _check_format(fmt: str) -> None:
 
 
 class _View:
-    """What the renderers need, the same for a DFA and a relaxed product."""
+    """What the renderers need, the same for a DFA and a relaxed product.
+
+    ``edges`` are tuples ``(src, dst, guard)``, for a relaxed automaton
+    ``(src, dst, guard, weight, rule, epsilon)``: hundreds of thousands of
+    them for big automata, so plain tuples and one line of text each.
+    """
 
     def __init__(self, kind, n_states, initial, accepting, state_labels, edges):
         self.kind = kind  # "DFA" or "relaxed automaton"
+        self.weighted = kind != "DFA"
         self.n_states = n_states
         self.initial = initial
         self.accepting = sorted(accepting)
         self.state_labels = state_labels  # list of str
-        self.edges = edges  # list of dicts: src, dst, guard (+ weight, rule, epsilon)
+        self.edges = edges
 
     @classmethod
     def of(cls, automaton: Automaton) -> _View:
-        bdd = automaton.bdd
+        guard = automaton.bdd.printer()  # each BDD node printed once
         if isinstance(automaton, DFA):
             labels = automaton.names or [""] * automaton.n_states
-            edges = [{"src": s, "dst": d, "guard": bdd.to_str(g)} for s, g, d in automaton.transitions]
+            edges = [(s, d, guard(g)) for s, g, d in automaton.transitions]
             return cls("DFA", automaton.n_states, automaton.initial, automaton.accepting, labels, edges)
         names = automaton.dfa.names
         labels = [f"({z}, {s})" + (f" {names[s]}" if names else "") for z, s in automaton.states]
-        edges = [
-            {
-                "src": e.src,
-                "dst": e.dst,
-                "guard": bdd.to_str(e.guard),
-                "weight": e.weight,
-                "rule": e.rule_name,
-                "epsilon": e.epsilon,
-            }
-            for e in automaton.edges
-        ]
+        edges = [(e.src, e.dst, guard(e.guard), e.weight, e.rule_name, e.epsilon) for e in automaton.edges]
         return cls("relaxed automaton", automaton.n_states, automaton.initial, automaton.accepting, labels, edges)
+
+    def marks(self, s: int, accepting: set[int]) -> str:
+        marks = [m for m, holds in (("initial", s == self.initial), ("accepting", s in accepting)) if holds]
+        return f"  [{' '.join(marks)}]" if marks else ""
 
 
 def _json(view: _View) -> str:
+    """Pretty at the top, one transition per line (readable, and fast to write)."""
+    quote = json.dumps
+    if view.weighted:
+        lines = [
+            f'    {{"src": {s}, "dst": {d}, "guard": {quote(g)}, "weight": {quote(w)}, '
+            f'"rule": {quote(r)}, "epsilon": {quote(eps)}}}'
+            for s, d, g, w, r, eps in view.edges
+        ]
+    else:
+        lines = [f'    {{"src": {s}, "dst": {d}, "guard": {quote(g)}}}' for s, d, g in view.edges]
+    transitions = "[\n" + ",\n".join(lines) + "\n  ]" if lines else "[]"
     return (
-        json.dumps(
-            {
-                "initial": view.initial,
-                "accepting": view.accepting,
-                "states": list(range(view.n_states)),
-                "transitions": view.edges,
-            },
-            indent=2,
-        )
-        + "\n"
+        "{\n"
+        f'  "initial": {view.initial},\n'
+        f'  "accepting": {quote(view.accepting)},\n'
+        f'  "states": {quote(list(range(view.n_states)))},\n'
+        f'  "transitions": {transitions}\n'
+        "}\n"
     )
 
 
-def _edge_text(edge: dict) -> str:
-    read = "ε" if edge.get("epsilon") else f"[{edge['guard']}]"
-    if edge.get("rule") is None and "weight" in edge:
-        return f"{read} -> {edge['dst']}  (pass-through)"
-    extra = f"  ({edge['rule']}, weight {edge['weight']:g})" if "rule" in edge else ""
-    return f"{read} -> {edge['dst']}{extra}"
+def _edge_text(edge: tuple) -> str:
+    if len(edge) == 3:
+        return f"  [{edge[2]}] -> {edge[1]}"
+    _, dst, guard, weight, rule, epsilon = edge
+    read = "ε" if epsilon else f"[{guard}]"
+    if rule is None:
+        return f"  {read} -> {dst}  (pass-through)"
+    return f"  {read} -> {dst}  ({rule}, weight {weight:g})"
 
 
 def _text(view: _View) -> str:
@@ -124,27 +133,33 @@ def _text(view: _View) -> str:
         f"{view.kind}: {view.n_states} states, initial {view.initial}, "
         f"accepting {{{', '.join(map(str, view.accepting))}}}, {len(view.edges)} transitions"
     ]
-    by_src: list[list[dict]] = [[] for _ in range(view.n_states)]
+    by_src: list[list[tuple]] = [[] for _ in range(view.n_states)]
     for e in view.edges:
-        by_src[e["src"]].append(e)
+        by_src[e[0]].append(e)
+    accepting = set(view.accepting)
     for s in range(view.n_states):
-        marks = ("initial " if s == view.initial else "") + ("accepting" if s in view.accepting else "")
-        lines.append(f"state {s}: {view.state_labels[s]}" + (f"  [{marks.strip()}]" if marks else ""))
-        lines += [f"  {_edge_text(e)}" for e in by_src[s]]
+        lines.append(f"state {s}: {view.state_labels[s]}{view.marks(s, accepting)}")
+        lines += map(_edge_text, by_src[s])
     return "\n".join(lines) + "\n"
+
+
+def _dot_label(edge: tuple) -> str:
+    if len(edge) == 3:
+        return json.dumps(edge[2])
+    _, _, guard, weight, rule, epsilon = edge
+    label = "ε" if epsilon else guard
+    if rule is not None:
+        label += f" / {rule} ({weight:g})"
+    return json.dumps(label) + (", style=dashed" if epsilon else "")
 
 
 def _dot(view: _View) -> str:
     lines = ["digraph automaton {", "  rankdir=LR;", '  init [shape=point, label=""];']
+    accepting = set(view.accepting)
     for s in range(view.n_states):
-        shape = "doublecircle" if s in view.accepting else "circle"
+        shape = "doublecircle" if s in accepting else "circle"
         lines.append(f"  {s} [shape={shape}, tooltip={json.dumps(view.state_labels[s])}];")
     lines.append(f"  init -> {view.initial};")
-    for e in view.edges:
-        label = "ε" if e.get("epsilon") else e["guard"]
-        if e.get("rule") is not None:
-            label += f" / {e['rule']} ({e['weight']:g})"
-        style = ", style=dashed" if e.get("epsilon") else ""
-        lines.append(f"  {e['src']} -> {e['dst']} [label={json.dumps(label)}{style}];")
+    lines += [f"  {e[0]} -> {e[1]} [label={_dot_label(e)}];" for e in view.edges]
     lines.append("}")
     return "\n".join(lines) + "\n"
