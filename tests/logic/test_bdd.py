@@ -145,9 +145,8 @@ def test_cover_is_an_irredundant_sum_of_products(e):
     bdd, u = built(e)
     cubes = [bdd.cube({bdd.names[lit // 2]: lit % 2 == 0 for lit in c}) for c in bdd.cover(u)]
     assert bdd.disjoin(cubes) == u
-    for i, cube in enumerate(cubes):
+    for i, literals in enumerate(bdd.cover(u)):
         assert bdd.disjoin(cubes[:i] + cubes[i + 1 :]) != u  # no cube can go
-        literals = bdd.cover(u)[i]
         for lit in literals:  # and no literal: the cube would leave u
             kept = {bdd.names[m // 2]: m % 2 == 0 for m in literals if m != lit}
             assert bdd.apply_and(bdd.cube(kept), bdd.apply_not(u)) != FALSE
