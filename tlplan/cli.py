@@ -19,7 +19,7 @@ from tlplan.errors import TlplanError
 EXIT_OK, EXIT_INVALID, EXIT_INPUT, EXIT_INFEASIBLE, EXIT_LIMIT, EXIT_INTERRUPT = 0, 1, 2, 3, 4, 130
 
 HEURISTICS = ("admissible", "zero", "paper")
-ENGINES = ("kernel", "reference", "explicit")
+ENGINES = ("auto", "kernel", "python", "reference", "explicit")
 
 
 def user_errors(command):
@@ -60,9 +60,10 @@ def search_options(command):
         click.option(
             "--engine",
             type=click.Choice(ENGINES),
-            default="kernel",
+            default="auto",
             show_default=True,
-            help="kernel (compiled), reference (the paper's Alg. 1 in Python) or explicit (networkx product).",
+            help="auto (Python, handing large searches to the compiled kernel), kernel (compiled), python "
+            "(the kernel's search, not compiled), reference (the paper's Alg. 1) or explicit (networkx product).",
         ),
         click.option(
             "--gamma",
@@ -208,6 +209,27 @@ def verify(problem_file, solution_file, cache_dir, quiet):
 
 @main.command()
 @click.option(
+    "--check",
+    is_flag=True,
+    help="Compile nothing; exit 0 if the cache holds everything, 1 if a run would compile.",
+)
+@click.option("-q", "--quiet", is_flag=True, help="Nothing on stderr.")
+@user_errors
+def warmup(check, quiet):
+    """Compile the search kernel and the heuristic's Dijkstra into the cache, once.
+
+    Later runs, in any process, load them instead of compiling (10-20 s).  The
+    cache is $XDG_CACHE_HOME/tlplan/numba (or $NUMBA_CACHE_DIR): bake it into a
+    CI image with `tlplan warmup`, or keep that folder between CI runs.  Prints
+    a JSON report on stdout.
+    """
+    from tlplan.commands import warmup_command
+
+    sys.exit(warmup_command(check, quiet))
+
+
+@main.command()
+@click.option(
     "--output",
     type=click.Path(dir_okay=False, path_type=Path),
     default=None,
@@ -294,7 +316,7 @@ def report_options(command):
         click.option(
             "--engine",
             type=click.Choice(ENGINES),
-            default="kernel",
+            default="auto",
             show_default=True,
             help="Search engine of every run.",
         ),

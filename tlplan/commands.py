@@ -23,6 +23,20 @@ def exit_status(doc: dict) -> int:
     return {"optimal": EXIT_OK, "feasible": EXIT_OK, "infeasible": EXIT_INFEASIBLE}.get(doc["status"], EXIT_LIMIT)
 
 
+def show_notices(quiet: bool) -> None:
+    """On a terminal, print the library's notices (such as a compile about to start) on stderr."""
+    if quiet or not sys.stderr.isatty():
+        return
+    import logging
+
+    from rich.console import Console
+    from rich.logging import RichHandler
+
+    logger = logging.getLogger("tlplan")
+    logger.addHandler(RichHandler(console=Console(stderr=True), show_time=False, show_level=False, show_path=False))
+    logger.setLevel(logging.INFO)
+
+
 def load(problem_file: Path, lam: float | None, quiet: bool):
     """Load and validate a problem, printing its warnings to stderr (and, later, the map's:
     labels that match nothing, points far from the streets) unless ``quiet``."""
@@ -61,6 +75,7 @@ def solve_command(
     from tlplan.report.solution import dumps, solution_document
     from tlplan.search import Limits
 
+    show_notices(quiet)
     problem = load(problem_file, lam, quiet)
     heuristic = heuristic or problem.heuristic or DEFAULT_HEURISTIC
     planning = build(problem, cache_dir)
@@ -186,6 +201,7 @@ def sweep_gamma_command(
     from tlplan.report.sweep import parse_gammas, sweep_gamma
 
     values = parse_gammas(gammas)
+    show_notices(quiet)
     planning = build(load(problem_file, lam, quiet), cache_dir)
     with progress_bar(len(values) + 1, quiet) as step:
         rows = sweep_gamma(planning, values, engine, progress=step)
@@ -220,6 +236,7 @@ def study_command(
         "env-size": ("side", "--sizes", "environment size |X| (states)"),
     }[kind]
     variants = {key: parse_values(values, option, integer=True)}
+    show_notices(quiet)
     problem = load(problem_file, lam, quiet)
     with progress_bar(len(variants[key]), quiet) as step:
         rows = study(problem, variants, gamma, engine, cache_dir, progress=step)
@@ -322,3 +339,35 @@ def batch_progress(quiet: bool):
             yield on_start, on_row
 
     return bar()
+
+
+def warmup_command(check: bool, quiet: bool) -> int:
+    """``tlplan warmup``: compile everything into numba's cache (or, with ``check``, only
+    say whether it is there: exit 0 if so, 1 if not); a JSON report on stdout."""
+    import json
+
+    from tlplan.report.output import emit
+    from tlplan.search import jitcache
+
+    show_notices(quiet)
+    parts = {part: {"cached": jitcache.is_cached(part)} for part in jitcache.PARTS}
+    if not check:
+        for part, done in jitcache.warmup().items():
+            parts[part].update(done)
+    doc = {"cache_dir": str(jitcache.cache_dir()), "parts": parts}
+    emit(json.dumps(doc, indent=2) + "\n", None)
+    if not quiet and sys.stderr.isatty():
+        from rich.console import Console
+
+        console = Console(stderr=True)
+        for part, facts in parts.items():
+            what = jitcache.PARTS[part][2]
+            if check:
+                console.print(f"{what}: {'cached' if facts['cached'] else 'not cached'}")
+            else:
+                verb = "compiled" if facts["compiled"] else "loaded from the cache"
+                console.print(f"{what}: {verb} in {facts['seconds']:.1f} s")
+        console.print(f"cache: {doc['cache_dir']}")
+    if check and not all(facts["cached"] for facts in parts.values()):
+        return 1
+    return EXIT_OK

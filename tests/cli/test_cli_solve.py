@@ -50,6 +50,8 @@ def test_every_engine_and_heuristic_agree_on_a_small_problem(tlplan, tmp_path):
     problem = write(tmp_path / "tiny.yaml", GRID_PROBLEM)
     costs = {}
     for engine, heuristic in [
+        ("auto", "admissible"),
+        ("python", "paper"),
         ("kernel", "admissible"),
         ("kernel", "zero"),
         ("reference", "zero"),
@@ -62,6 +64,7 @@ def test_every_engine_and_heuristic_agree_on_a_small_problem(tlplan, tmp_path):
         doc = run.json()
         costs[engine, heuristic] = doc["cost"]["total"]
         assert doc["status"] == ("feasible" if heuristic == "paper" else "optimal")
+        assert doc["engine"] == engine and doc["stats"]["engine"] == ("python" if engine == "auto" else engine)
     optimal = costs["kernel", "zero"]
     # b (5,0), then k (3,3) standing in for c, then a (0,5): 5 + 5 + 5 travel, + 2 penalty
     assert optimal == 17

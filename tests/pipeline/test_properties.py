@@ -7,6 +7,7 @@ every plan any heuristic reports passes ``verify``.
 from __future__ import annotations
 
 import math
+from unittest import mock
 
 import yaml
 from hypothesis import HealthCheck, event, given, settings
@@ -15,6 +16,7 @@ from hypothesis import strategies as st
 from tlplan.planner import build, run_search
 from tlplan.problem import load_problem
 from tlplan.report.solution import solution_document
+from tlplan.search import auto
 from tlplan.verify import verify_plan
 
 FORMULAS = [
@@ -27,7 +29,14 @@ FORMULAS = [
 ]
 NEED_C = [f for f in FORMULAS if "F c" in f or "M c" in f]
 PROPS = ["a", "b", "c", "k", "j"]
-EXACT = [("kernel", "zero"), ("kernel", "admissible"), ("reference", "zero"), ("reference", "admissible")]
+EXACT = [
+    ("kernel", "zero"),
+    ("kernel", "admissible"),
+    ("reference", "zero"),
+    ("reference", "admissible"),
+    ("auto", "zero"),
+    ("auto", "admissible"),
+]
 
 
 @st.composite
@@ -79,7 +88,7 @@ def test_exact_engines_agree_with_the_explicit_product_and_plans_verify(tmp_path
     planning = planned(tmp_path, spec)
     baseline, base_doc = solved(planning, "explicit", "zero")
     event(f"status: {baseline.status}; relaxed: {bool(base_doc['relaxations'])}")
-    for engine, heuristic in EXACT + [("kernel", "paper"), ("reference", "paper")]:
+    for engine, heuristic in EXACT + [("kernel", "paper"), ("reference", "paper"), ("auto", "paper")]:
         result, doc = solved(planning, engine, heuristic)
         assert result.status == baseline.status
         if baseline.status != "found":
@@ -91,3 +100,8 @@ def test_exact_engines_agree_with_the_explicit_product_and_plans_verify(tmp_path
             assert doc["status"] == "optimal"
         assert math.isclose(doc["cost"]["total"], result.cost, rel_tol=1e-9, abs_tol=1e-9)
         verify_plan(planning.ts, planning.dfa, planning.wfse, planning.task.lam, doc)
+    # Handed to the kernel after two expansions, auto is still the kernel's search, with every heuristic.
+    with mock.patch.object(auto, "HANDOFF_CACHED", 2), mock.patch.object(auto, "HANDOFF_COMPILE", 2):
+        for heuristic in ("zero", "admissible", "paper"):
+            handed, kernel = solved(planning, "auto", heuristic)[0], solved(planning, "kernel", heuristic)[0]
+            assert (handed.cost, handed.path, handed.expanded) == (kernel.cost, kernel.path, kernel.expanded)

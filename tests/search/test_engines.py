@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from unittest import mock
+
 import numpy as np
 import pytest
 from hypothesis import given, settings
@@ -10,7 +12,7 @@ from search_problems import close, f_a_then_b_relaxed, fa_and_fb, labelled, rand
 from test_heuristics import cost_to_go, line_task
 
 from tlplan.env.grid import grid_ts
-from tlplan.search import ENGINES, HEURISTICS, Limits, solve
+from tlplan.search import ENGINES, HEURISTICS, Limits, auto, jitcache, solve
 from tlplan.search.heuristics.table import HeuristicTable
 from tlplan.search.kernel import INITIAL_CAPACITY
 from tlplan.search.task import ProductTask
@@ -21,6 +23,10 @@ EXACT = [
     ("kernel", "admissible"),
     ("reference", "admissible"),
     ("explicit", "zero"),
+    ("python", "zero"),
+    ("python", "admissible"),
+    ("auto", "zero"),
+    ("auto", "admissible"),
 ]
 
 
@@ -81,25 +87,91 @@ def test_engines_agree(seed):
     # The same open-list order: with a consistent heuristic both engines find the same path.
     for h in ("zero", "admissible"):
         assert results["reference", h].path == results["kernel", h].path
+    # The Python engine is the kernel, state for state, with any heuristic.
+    for h in HEURISTICS:
+        assert same_search(solve(task, h, "python", gamma=3), solve(task, h, "kernel", gamma=3))
+
+
+def same_search(a, b) -> bool:
+    """The same plan, cost and effort (what the kernel and the Python engine must share)."""
+    keys = ("reopened", "states_stored")
+    return (a.status, a.path, a.cost, a.expanded, a.pushed, [a.extra[k] for k in keys]) == (
+        b.status,
+        b.path,
+        b.cost,
+        b.expanded,
+        b.pushed,
+        [b.extra[k] for k in keys],
+    )
+
+
+def noisy_table(task: ProductTask, rng: np.random.Generator) -> HeuristicTable:
+    """Admissible but not consistent: a random fraction of the true cost-to-go, state by state."""
+    truth = cost_to_go(task)
+    D = np.array([[truth[x, q] * rng.random() for x in range(task.ts.n_nodes)] for q in range(task.n_states)])
+    return HeuristicTable(
+        "noisy",
+        np.full(task.n_states, np.inf),
+        np.arange(task.n_states + 1),
+        np.arange(task.n_states),
+        np.zeros(task.n_states),
+        D,
+        admissible=True,
+        consistent=False,
+    )
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.integers(0, 2**31 - 1), st.integers(0, 6), st.sampled_from(["zero", "admissible", "paper", "noisy"]))
+def test_auto_hands_over_to_the_kernel_without_changing_the_search(seed, after, heuristic):
+    task = random_task(seed)
+    h = noisy_table(task, np.random.default_rng(seed)) if heuristic == "noisy" else heuristic
+    expected = solve(task, h, "kernel", gamma=3)
+    with mock.patch.object(auto, "HANDOFF_CACHED", after), mock.patch.object(auto, "HANDOFF_COMPILE", after):
+        result = solve(task, h, "auto", gamma=3)
+    assert same_search(result, expected)
+    if expected.expanded != after:  # at exactly `after`, a goal on top of the open list ends it in Python
+        assert result.extra["engine"] == ("python" if expected.expanded < after else "python+kernel")
+    if result.extra["engine"] == "python+kernel":
+        assert result.extra["handoff_expanded"] == after
+
+
+def test_auto_stays_in_python_on_a_small_search():
+    result = solve(grid_task(12, {"a": [30], "b": [140]}), "admissible", "auto")
+    assert result.extra["engine"] == "python" and result.extra["jit_s"] == 0.0
+
+
+def test_auto_hands_over_a_large_search_to_the_kernel():
+    task = grid_task(90, {"a": [8099], "b": [89]})
+    with mock.patch.object(auto, "HANDOFF_CACHED", 100), mock.patch.object(auto, "HANDOFF_COMPILE", 100):
+        result = solve(task, "zero", "auto")
+    assert result.extra["engine"] == "python+kernel" and result.extra["handoff_expanded"] == 100
+    assert same_search(result, solve(task, "zero", "kernel"))
+    assert result.extra["states_stored"] > 2 * INITIAL_CAPACITY  # the adopted store grew in the kernel
+
+
+def test_auto_hands_over_sooner_when_the_kernel_is_cached(monkeypatch):
+    monkeypatch.setattr(jitcache, "is_cached", lambda part: True)
+    assert auto.handoff_after() == auto.HANDOFF_CACHED
+    monkeypatch.setattr(jitcache, "is_cached", lambda part: False)
+    assert auto.handoff_after() == auto.HANDOFF_COMPILE > auto.HANDOFF_CACHED
+
+
+def test_time_limit_does_not_count_compiling():
+    task = grid_task(12, {"a": [30], "b": [140]})
+    compile_part = jitcache.compile_part
+    # A compile reported as lasting ages: the limit's clock starts after it, so the search still runs.
+    with mock.patch.object(jitcache, "compile_part", lambda part: (compile_part(part)[0] + 1e9, False)):
+        result = solve(task, "zero", "kernel", limits=Limits(time_s=60))
+    assert result.status == "found" and result.extra["jit_s"] > 1e9
+    assert solve(task, "zero", "kernel", limits=Limits(time_s=0)).limit == "time"
 
 
 def test_kernel_reopens_for_an_inconsistent_heuristic():
     rng = np.random.default_rng(3)
     for seed in range(40):
         task = random_task(seed)
-        truth = cost_to_go(task)
-        # Admissible but not consistent: a random fraction of the true cost-to-go, state by state.
-        D = np.array([[truth[x, q] * rng.random() for x in range(task.ts.n_nodes)] for q in range(task.n_states)])
-        h = HeuristicTable(
-            "noisy",
-            np.full(task.n_states, np.inf),
-            np.arange(task.n_states + 1),
-            np.arange(task.n_states),
-            np.zeros(task.n_states),
-            D,
-            admissible=True,
-            consistent=False,
-        )
+        h = noisy_table(task, rng)
         result, optimal = solve(task, h, "kernel"), solve(task, "zero", "explicit")
         assert result.status == optimal.status
         assert result.extra["optimal"]
@@ -141,6 +213,7 @@ def test_result_extras():
     task = grid_task(12, {"a": [30], "b": [140]})
     extra = solve(task, "paper", "kernel", gamma=3).extra
     assert extra.items() >= {"heuristic": "paper", "engine": "kernel", "gamma": 3.0, "optimal": False}.items()
+    assert solve(task, "paper", "python", gamma=3).extra["engine"] == "python"
     assert solve(task, "paper", "explicit").extra["optimal"]
     assert not solve(task, "paper", "reference", gamma=3).extra["optimal"]
     result = solve(task)

@@ -14,7 +14,7 @@ from search_problems import fa_and_fb, labelled, make_tables, random_task
 from tlplan.env.grid import grid_ts
 from tlplan.search.explicit import SINK, build_product
 from tlplan.search.heuristics import admissible, paper, zero
-from tlplan.search.heuristics.table import evaluate
+from tlplan.search.kernel import evaluate
 from tlplan.search.task import ProductTask
 
 SEEDS = st.integers(0, 2**31 - 1)

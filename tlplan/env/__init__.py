@@ -6,14 +6,11 @@ Every loader returns a :class:`~tlplan.env.ts.TransitionSystem`;
 
 from __future__ import annotations
 
+import importlib
 from collections.abc import Callable
 from pathlib import Path
 
 from tlplan.env.cache import GraphCache
-from tlplan.env.dimacs import load_dimacs
-from tlplan.env.graphml import feature_points as graphml_features
-from tlplan.env.graphml import load_graphml
-from tlplan.env.grid import load_grid
 from tlplan.env.labels import (
     MAX_SNAP_M,
     FeatureReader,
@@ -25,8 +22,6 @@ from tlplan.env.labels import (
     resolve_start,
     snap_summary,
 )
-from tlplan.env.osm import feature_points as osm_features
-from tlplan.env.osm import load_osm
 from tlplan.env.spec import require_mapping
 from tlplan.env.ts import TransitionSystem
 from tlplan.errors import ProblemError
@@ -84,13 +79,25 @@ def load_environment(spec: dict, base_dir: Path, cache_dir: Path | None = None) 
 
 
 def _loaders() -> dict[str, Callable[..., TransitionSystem]]:
+    def grid(options, base_dir, cache, path):
+        return _loader("grid", "load_grid")(options, path)
+
     return {
-        "grid": lambda options, base_dir, cache, path: load_grid(options, path),
-        "osm": load_osm,
-        "graphml": load_graphml,
-        "dimacs": load_dimacs,
+        "grid": grid,
+        "osm": _loader("osm", "load_osm"),
+        "graphml": _loader("graphml", "load_graphml"),
+        "dimacs": _loader("dimacs", "load_dimacs"),
     }
 
 
 def _feature_readers() -> dict[str, FeatureReader]:
-    return {"osm": osm_features, "graphml": graphml_features}
+    return {"osm": _loader("osm", "feature_points"), "graphml": _loader("graphml", "feature_points")}
+
+
+def _loader(module: str, name: str) -> Callable:
+    """``tlplan.env.<module>.<name>``, imported when called: a grid problem never loads pyosmium."""
+
+    def call(*args, **kwargs):
+        return getattr(importlib.import_module(f"tlplan.env.{module}"), name)(*args, **kwargs)
+
+    return call

@@ -139,6 +139,7 @@ def _stats(planning, result: SearchResult, peak_rss_mb: float | None) -> dict:
         "load_s": round(planning.load_s, 6),
         "automaton_s": round(planning.automaton_s, 6),
         "jit_s": round(result.extra.get("jit_s", 0.0), 6),
+        "engine": result.extra.get("engine"),
         "automaton": {
             "dfa_states": planning.dfa.n_states,
             "pa_states": pa.n_states,

@@ -119,7 +119,7 @@ def relative_error(cost: float | None, reference: float | None) -> float | None:
 
 
 def sweep_gamma(
-    planning: Planning, gammas: Iterable[float], engine: str = "kernel", progress: Progress | None = None
+    planning: Planning, gammas: Iterable[float], engine: str = "auto", progress: Progress | None = None
 ) -> list[dict]:
     """The h0 row, then one paper-heuristic row per gamma, all on one built problem.
 
@@ -165,7 +165,7 @@ def study(
     problem: Problem,
     variants: dict[str, list],
     gamma: float,
-    engine: str = "kernel",
+    engine: str = "auto",
     cache_dir: Path | None = None,
     progress: Progress | None = None,
 ) -> list[dict]:

@@ -24,9 +24,11 @@ def print_summary(doc: dict, console: Console | None = None) -> None:
     for r in doc["relaxations"]:
         table.add_row("relaxed", f"step {r['step']} at {r['node']}: {r['rule']} (+{r['cost']:g})")
     heuristic = doc["heuristic"] + (f" (gamma={doc['gamma']:g})" if doc.get("gamma") is not None else "")
-    table.add_row("search", f"{heuristic}, {doc['engine']}: {stats['expanded']:,} expanded, {stats['pushed']:,} pushed")
+    engine = doc["engine"] if stats.get("engine") in (None, doc["engine"]) else f"{doc['engine']} ({stats['engine']})"
+    table.add_row("search", f"{heuristic}, {engine}: {stats['expanded']:,} expanded, {stats['pushed']:,} pushed")
+    jit = f", compiled code {stats['jit_s']:.3f} s" if stats.get("jit_s") else ""
     table.add_row(
         "time",
-        f"search {stats['runtime_s']:.3f} s (precompute {stats['precompute_s']:.3f} s), load {stats['load_s']:.3f} s",
+        f"search {stats['runtime_s']:.3f} s (precompute {stats['precompute_s']:.3f} s), load {stats['load_s']:.3f} s{jit}",
     )
     console.print(table)

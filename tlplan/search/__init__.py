@@ -1,28 +1,35 @@
 """Search: engines and heuristics over the implicit product of a TS and a relaxed PA.
 
-``solve(task)`` runs the default (compiled kernel, admissible heuristic);
+``solve(task)`` runs the default (``auto`` engine, admissible heuristic);
 ``ENGINES`` and ``HEURISTICS`` name the alternatives.  See ``docs/search.md``.
+Importing this package imports neither numba nor scipy: the compiled kernel
+is imported when a search first needs it.
 """
 
 from __future__ import annotations
 
-from tlplan.search import jitcache
+import time
+from collections.abc import Callable
 
-jitcache.configure()  # before numba is imported by the modules below
+import numpy as np
 
-import time  # noqa: E402
-from collections.abc import Callable  # noqa: E402
+from tlplan.search import auto, explicit, python_astar, reference
+from tlplan.search.heuristics import HeuristicTable, admissible, paper, zero
+from tlplan.search.limits import Limits, LimitWatch
+from tlplan.search.task import ProductTask, SearchResult, Step
 
-import numpy as np  # noqa: E402
 
-from tlplan.search import explicit, kernel, reference  # noqa: E402
-from tlplan.search.heuristics import HeuristicTable, admissible, paper, zero  # noqa: E402
-from tlplan.search.limits import Limits, LimitWatch  # noqa: E402
-from tlplan.search.task import ProductTask, SearchResult, Step  # noqa: E402
+def _kernel(task: ProductTask, h: HeuristicTable, watch: LimitWatch) -> SearchResult:
+    from tlplan.search import kernel  # imports numba: only when asked for
+
+    return kernel.search(task, h, watch)
+
 
 #: Engine name -> ``search(task, heuristic_table, watch) -> SearchResult``.
 ENGINES: dict[str, Callable[[ProductTask, HeuristicTable, LimitWatch], SearchResult]] = {
-    "kernel": kernel.search,
+    "auto": auto.search,
+    "kernel": _kernel,
+    "python": python_astar.search,
     "reference": reference.search,
     "explicit": explicit.search,
 }
@@ -39,7 +46,7 @@ __all__ = ["ENGINES", "HEURISTICS", "HeuristicTable", "Limits", "ProductTask", "
 def solve(
     task: ProductTask,
     heuristic: str | HeuristicTable = "admissible",
-    engine: str = "kernel",
+    engine: str = "auto",
     gamma: float | None = None,
     d_min: np.ndarray | None = None,
     limits: Limits | None = None,
@@ -59,13 +66,15 @@ def solve(
         (default :data:`tlplan.search.heuristics.paper.DEFAULT_GAMMA`) and the
         PA's distances to acceptance.
     limits : Limits, optional
-        Time (heuristic precomputation included), expansions, memory.
+        Time (heuristic precomputation included, compiling not), expansions, memory.
 
     Returns
     -------
     SearchResult
         ``runtime_s`` is precomputation plus search; ``extra`` holds
-        ``heuristic``, ``engine``, ``optimal`` (the cost is provably the least)
+        ``heuristic``, ``engine`` (what ran: for ``auto``, ``"python"`` or
+        ``"python+kernel"``), ``optimal`` (the cost is provably the least),
+        ``jit_s`` (loading or compiling numba code, kept out of ``runtime_s``)
         and, for ``paper``, ``gamma``.
 
     Raises
@@ -77,10 +86,12 @@ def solve(
         raise ValueError(f"unknown engine {engine!r}; choose one of {', '.join(ENGINES)}")
     watch = LimitWatch(limits or Limits(), time.perf_counter())
     table = _heuristic(task, heuristic, gamma, d_min)
+    watch.exclude(table.extra.get("jit_s", 0.0))
     result = ENGINES[engine](task, table, watch)
     result.precompute_s = table.precompute_s
     result.runtime_s += table.precompute_s
-    result.extra.update(heuristic=table.name, engine=engine)
+    result.extra["heuristic"] = table.name
+    result.extra.setdefault("engine", engine)
     # Compiling (or loading) numba code is reported apart from the search as jit_s.
     result.extra["jit_s"] = result.extra.get("jit_s", 0.0) + table.extra.get("jit_s", 0.0)
     if "gamma" in table.extra:

@@ -1,97 +1,67 @@
-"""Shortest distances for heuristic precomputation, compiled.
+"""Shortest distances for heuristic precomputation: the one place they are computed.
 
 One multi-source Dijkstra serves both the distances over the transition system
 (one per target, the bulk of the precomputation on a city graph) and the small
-graphs of the heuristic's construction.  It runs without the GIL, so the
-targets are spread over the machine's cores -- scipy's Dijkstra holds the GIL
-and cannot use the second one -- and it keeps scipy out of the start-up of a
-small problem.  Zero-length arcs are arcs like any other.
+graphs of the heuristic's construction.  Three implementations give the same
+distances (zero-length arcs are arcs like any other); which one runs depends on
+the work, ``arcs x sources``, and on what is already compiled:
+
+* ``python`` (``heapq``) up to :data:`PYTHON_MAX_WORK`: a small grid's
+  heuristic costs milliseconds and imports neither scipy nor numba;
+* ``compiled`` (:mod:`tlplan.search.dijkstra_kernel`) once numba's cache holds
+  it (``tlplan warmup``): it runs without the GIL, one target per core;
+* ``scipy`` (``scipy.sparse.csgraph.dijkstra`` with ``min_only``) otherwise: no
+  compile, about 60 ms per target on a 378,040-node graph.
+
+:func:`backend` says which, so a caller can load the compiled one before its clock
+starts (:func:`tlplan.search.jitcache.compile_part`) and report the choice.
 """
 
 from __future__ import annotations
 
+import heapq
 import os
-import time
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 
 import numpy as np
-from numba import njit
 
 from tlplan.env.ts import TransitionSystem, csr_from_arcs
-from tlplan.search.heap import pop_min, push_min
+from tlplan.search import jitcache
+
+#: Up to this many arc relaxations (arcs x sources) plain Python is faster than importing scipy.
+PYTHON_MAX_WORK = 100_000
+BACKENDS = ("python", "compiled", "scipy")
 
 
 @dataclass
 class Graph:
-    """CSR arrays with the dtypes :func:`multi_source_dijkstra` is compiled for."""
+    """A directed graph in CSR arrays (int64 offsets and heads, float64 lengths)."""
 
-    indptr: np.ndarray  # int64
-    indices: np.ndarray  # int64
-    weights: np.ndarray  # float64
+    indptr: np.ndarray
+    indices: np.ndarray
+    weights: np.ndarray
 
     @property
     def n_nodes(self) -> int:
         return len(self.indptr) - 1
 
+    @property
+    def n_arcs(self) -> int:
+        return len(self.indices)
 
-@njit(cache=True, nogil=True)
-def multi_source_dijkstra(indptr, indices, weights, sources, dist):
-    """Fill ``dist`` with the distance from the nearest of ``sources`` (``inf`` if unreached).
-
-    A binary heap with lazy deletion (a node may sit in it more than once; stale
-    entries are skipped when popped), at most one entry per arc relaxation.
-    """
-    dist[:] = np.inf
-    cap = len(indices) + len(sources) + 1
-    key, node = np.empty(cap), np.empty(cap, dtype=np.int64)
-    size = 0
-    for s in sources:
-        if dist[s] > 0.0:
-            dist[s] = 0.0
-            size = push_min(key, node, size, 0.0, s)
-    while size > 0:
-        d, u = key[0], node[0]
-        size = pop_min(key, node, size)
-        if d > dist[u]:
-            continue
-        for j in range(indptr[u], indptr[u + 1]):
-            v, nd = indices[j], d + weights[j]
-            if nd < dist[v]:
-                dist[v] = nd
-                size = push_min(key, node, size, nd, v)
+    def reversed(self) -> Graph:
+        """Every arc turned round (arcs into a node keep their tails' order)."""
+        tails = np.repeat(np.arange(self.n_nodes, dtype=np.int64), np.diff(self.indptr))
+        order = np.argsort(self.indices, kind="stable")
+        indptr = np.zeros(self.n_nodes + 1, dtype=np.int64)
+        np.cumsum(np.bincount(self.indices, minlength=self.n_nodes), out=indptr[1:])
+        return Graph(indptr, tails[order], self.weights[order])
 
 
-@njit(cache=True)
-def _transpose(indptr, indices, weights):
-    """The CSR of the reversed graph, by counting sort (arcs of a node stay in tail order)."""
-    n = len(indptr) - 1
-    rev_indptr = np.zeros(n + 1, dtype=np.int64)
-    for j in range(len(indices)):
-        rev_indptr[indices[j] + 1] += 1
-    for i in range(n):
-        rev_indptr[i + 1] += rev_indptr[i]
-    fill = rev_indptr[:-1].copy()
-    rev_indices, rev_weights = np.empty(len(indices), dtype=np.int64), np.empty(len(indices))
-    for u in range(n):
-        for j in range(indptr[u], indptr[u + 1]):
-            k = fill[indices[j]]
-            rev_indices[k], rev_weights[k] = u, weights[j]
-            fill[indices[j]] = k + 1
-    return rev_indptr, rev_indices, rev_weights
-
-
-def compile_dijkstra() -> float:
-    """Compile the Dijkstra (or load it from the JIT cache); its seconds.
-
-    Called before the precomputation clock starts, as the kernel does, so that
-    ``precompute_s`` measures the Dijkstras, not numba.
-    """
-    t0 = time.perf_counter()
-    one = Graph(np.zeros(2, dtype=np.int64), np.zeros(0, dtype=np.int64), np.zeros(0))
-    nearest(one, np.zeros(1, dtype=np.int64))
-    _transpose(one.indptr, one.indices, one.weights)
-    return time.perf_counter() - t0
+def ts_graph(ts: TransitionSystem) -> Graph:
+    """The transition system's arcs as a :class:`Graph`."""
+    return Graph(ts.indptr.astype(np.int64), ts.indices.astype(np.int64), ts.weights.astype(np.float64))
 
 
 def arcs_graph(n: int, tails: np.ndarray, heads: np.ndarray, lengths: np.ndarray) -> Graph:
@@ -100,30 +70,96 @@ def arcs_graph(n: int, tails: np.ndarray, heads: np.ndarray, lengths: np.ndarray
     return Graph(indptr, indices.astype(np.int64), weights)
 
 
-def nearest(graph: Graph, sources: np.ndarray) -> np.ndarray:
-    """Distance from the nearest of ``sources`` to every node (``inf`` if unreached or no source)."""
-    dist = np.empty(graph.n_nodes)
-    multi_source_dijkstra(graph.indptr, graph.indices, graph.weights, np.asarray(sources, dtype=np.int64), dist)
+def backend(n_arcs: int, n_searches: int) -> str:
+    """The implementation for ``n_searches`` Dijkstras on a graph of ``n_arcs`` arcs."""
+    if n_arcs * n_searches <= PYTHON_MAX_WORK:
+        return "python"
+    return "compiled" if jitcache.is_cached("dijkstra") else "scipy"
+
+
+def nearest_to_each(graph: Graph, source_sets: list, how: str | None = None, reverse: bool = False) -> np.ndarray:
+    """``D[i, v]``: the distance from the nearest node of ``source_sets[i]`` to ``v``.
+
+    Parameters
+    ----------
+    graph : Graph
+    source_sets : list of array-like of int
+        One Dijkstra per set (``inf`` everywhere for an empty set).
+    how : str, optional
+        One of :data:`BACKENDS`; default :func:`backend`'s choice.
+    reverse : bool
+        Search ``graph`` with every arc turned round: ``D[i, v]`` is then the
+        distance from ``v`` *to* the nearest node of ``source_sets[i]``.
+
+    Returns
+    -------
+    ndarray of float64, shape (len(source_sets), graph.n_nodes)
+    """
+    how = how or backend(graph.n_arcs, len(source_sets))
+    sets = [np.asarray(s, dtype=np.int64) for s in source_sets]
+    D = np.empty((len(sets), graph.n_nodes))
+    if how == "python":
+        g = graph.reversed() if reverse else graph
+        lists = g.indptr.tolist(), g.indices.tolist(), g.weights.tolist()
+        for i, sources in enumerate(sets):
+            D[i] = _heapq_dijkstra(*lists, sources.tolist())
+        return D
+    if how == "scipy":
+        from scipy.sparse import csr_matrix  # imported here: scipy costs start-up, and small problems skip it
+        from scipy.sparse.csgraph import dijkstra
+
+        matrix = csr_matrix((graph.weights, graph.indices, graph.indptr), shape=(graph.n_nodes,) * 2)
+        matrix = matrix.T.tocsr() if reverse else matrix  # the CSC of the transpose, converted in C
+        for i, sources in enumerate(sets):
+            D[i] = dijkstra(matrix, directed=True, indices=sources, min_only=True) if len(sources) else np.inf
+        return D
+    from tlplan.search.dijkstra_kernel import multi_source_dijkstra, transpose  # loads (or compiles) it
+
+    g = Graph(*transpose(graph.indptr, graph.indices, graph.weights)) if reverse else graph
+
+    def fill(i: int) -> None:
+        multi_source_dijkstra(g.indptr, g.indices, g.weights, sets[i], D[i])
+
+    with ThreadPoolExecutor(max_workers=max(1, min(len(sets), os.cpu_count() or 1))) as pool:
+        list(pool.map(fill, range(len(sets))))
+    return D
+
+
+def _heapq_dijkstra(indptr: list, indices: list, weights: list, sources: list) -> list:
+    inf = float("inf")
+    dist = [inf] * (len(indptr) - 1)
+    heap = []
+    for s in sources:
+        dist[s] = 0.0
+        heap.append((0.0, s))
+    heapq.heapify(heap)
+    while heap:
+        d, u = heapq.heappop(heap)
+        if d > dist[u]:
+            continue
+        for j in range(indptr[u], indptr[u + 1]):
+            v, nd = indices[j], d + weights[j]
+            if nd < dist[v]:
+                dist[v] = nd
+                heapq.heappush(heap, (nd, v))
     return dist
+
+
+def nearest(graph: Graph, sources) -> np.ndarray:
+    """Distance from the nearest of ``sources`` to every node (``inf`` if unreached or no source)."""
+    return nearest_to_each(graph, [sources])[0]
 
 
 def all_pairs(graph: Graph) -> np.ndarray:
     """``d[u, v]``, the distance from ``u`` to ``v`` (for small graphs)."""
-    return np.array([nearest(graph, [u]) for u in range(graph.n_nodes)]).reshape(graph.n_nodes, graph.n_nodes)
+    return nearest_to_each(graph, [[u] for u in range(graph.n_nodes)])
 
 
-def distances_to_sets(ts: TransitionSystem, node_sets: list[np.ndarray]) -> np.ndarray:
+def distances_to_sets(ts: TransitionSystem, node_sets: list, how: str | None = None) -> np.ndarray:
     """``D[i, x]``: travel distance from ``x`` to the nearest node of ``node_sets[i]``.
 
     One multi-source Dijkstra per set on the reversed TS (distance *to* a set =
-    distance *from* it with every arc turned round), spread over the cores.
+    distance *from* it with every arc turned round); ``how`` as in
+    :func:`nearest_to_each`, default ``backend(ts.n_arcs, len(node_sets))``.
     """
-    reverse = Graph(*_transpose(ts.indptr.astype(np.int64), ts.indices.astype(np.int64), ts.weights.astype(np.float64)))
-    D = np.empty((len(node_sets), ts.n_nodes))
-
-    def fill(i: int) -> None:
-        D[i] = nearest(reverse, node_sets[i])
-
-    with ThreadPoolExecutor(max_workers=max(1, min(len(node_sets), os.cpu_count() or 1))) as pool:
-        list(pool.map(fill, range(len(node_sets))))
-    return D
+    return nearest_to_each(ts_graph(ts), node_sets, how or backend(ts.n_arcs, len(node_sets)), reverse=True)

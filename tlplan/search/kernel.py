@@ -9,7 +9,9 @@ touched, not with ``|X| * |Q|``.  A state whose g strictly improves after it was
 closed is re-opened, so the search stays optimal with any admissible heuristic.
 
 The kernel expands a bounded chunk and returns; the Python driver checks the
-limits between chunks (see :func:`tlplan.search.limits.run_in_chunks`).
+limits between chunks (see :func:`tlplan.search.limits.run_in_chunks`).  A
+search begun by :mod:`tlplan.search.python_astar` (the same store in lists)
+continues here from where it stands (``search(..., resume=...)``).
 """
 
 from __future__ import annotations
@@ -17,12 +19,14 @@ from __future__ import annotations
 import time
 
 import numpy as np
-from numba import njit
 
+from tlplan.search import jitcache
 from tlplan.search.heap import heap_pop, heap_push
-from tlplan.search.heuristics.table import HeuristicTable, evaluate
+from tlplan.search.heuristics.table import HeuristicTable
+from tlplan.search.jitcache import compiled_now, njit
 from tlplan.search.limits import BUDGET, EXHAUSTED, FOUND, STATUS, LimitWatch, run_in_chunks
-from tlplan.search.task import ProductTask, SearchResult, Step
+from tlplan.search.python_astar import CLOSED, EPS, Search, path_of
+from tlplan.search.task import ProductTask, SearchResult
 
 #: Expansions per chunk: small enough to check limits every few milliseconds.
 CHUNK = 1 << 16
@@ -31,8 +35,18 @@ INITIAL_CAPACITY = 1 << 12
 
 # Slots of the counters array.
 N_ENT, HEAP, COUNTER, EXPANDED, PUSHED, REOPENED, GOAL = range(7)
-# Bits of an entry's flags.
-CLOSED, EPS = 1, 2
+
+
+@njit(cache=True, inline="always")
+def evaluate(heur, x, q):
+    """:meth:`HeuristicTable.__call__` for compiled code (``heur`` = :meth:`HeuristicTable.arrays`)."""
+    c0, row_indptr, row_target, row_const, D = heur
+    best = c0[q]
+    for j in range(row_indptr[q], row_indptr[q + 1]):
+        v = D[row_target[j], x] + row_const[j]
+        if v < best:
+            best = v
+    return best
 
 
 @njit(cache=True, inline="always")
@@ -127,6 +141,8 @@ def kernel_step(prob, heur, sizes, lam, store, budget):
     step_indptr, step_dst, step_weight, step_edge = prob[4], prob[5], prob[6], prob[7]
     eps_indptr, eps_dst, eps_weight, eps_edge, accepting = prob[8], prob[9], prob[10], prob[11], prob[12]
     n_states, n_letters, max_step, max_eps = sizes[0], sizes[1], sizes[2], sizes[3]
+    if not _has_room(store, 0):  # a store adopted from the Python engine comes without its hash table
+        store = _reserve(store, 0)
     done = 0
     while store[10][HEAP] > 0:
         ent_g, ent_flags, hf, hg, hc, he, cnt = store[2], store[5], store[6], store[7], store[8], store[9], store[10]
@@ -159,26 +175,31 @@ def kernel_step(prob, heur, sizes, lam, store, budget):
     return EXHAUSTED, store
 
 
+#: The dtypes of :func:`problem_arrays`, in order (the kernel is compiled for exactly these).
+PROBLEM_DTYPES = (
+    np.int64,  # TS indptr
+    np.int32,  # TS indices
+    np.float64,  # TS weights
+    np.int32,  # letter of each node
+    np.int64,  # PA step_indptr, step_dst, step_weight, step_edge
+    np.int32,
+    np.float64,
+    np.int32,
+    np.int64,  # PA eps_indptr, eps_dst, eps_weight, eps_edge
+    np.int32,
+    np.float64,
+    np.int32,
+    np.bool_,  # accepting
+)
+HEURISTIC_DTYPES = (np.float64, np.int64, np.int64, np.float64, np.float64)
+
+
 def problem_arrays(task: ProductTask) -> tuple:
     """The task's arrays with the fixed dtypes the kernel is compiled for (one specialisation)."""
     ts, t = task.ts, task.tables
-    i64, i32, f64 = np.int64, np.int32, np.float64
-    arrays = [
-        (ts.indptr, i64),
-        (ts.indices, i32),
-        (ts.weights, f64),
-        (task.node_letter, i32),
-        (t.step_indptr, i64),
-        (t.step_dst, i32),
-        (t.step_weight, f64),
-        (t.step_edge, i32),
-        (t.eps_indptr, i64),
-        (t.eps_dst, i32),
-        (t.eps_weight, f64),
-        (t.eps_edge, i32),
-        (t.accepting, np.bool_),
-    ]
-    return tuple(np.ascontiguousarray(a, dtype=d) for a, d in arrays)
+    arrays = (ts.indptr, ts.indices, ts.weights, task.node_letter, t.step_indptr, t.step_dst, t.step_weight)
+    arrays += (t.step_edge, t.eps_indptr, t.eps_dst, t.eps_weight, t.eps_edge, t.accepting)
+    return tuple(np.ascontiguousarray(a, dtype=d) for a, d in zip(arrays, PROBLEM_DTYPES))
 
 
 def _sizes(task: ProductTask) -> np.ndarray:
@@ -189,14 +210,7 @@ def _sizes(task: ProductTask) -> np.ndarray:
 
 
 def _heuristic_arrays(h: HeuristicTable) -> tuple:
-    c0, row_indptr, row_target, row_const, D = h.arrays()
-    return (
-        np.ascontiguousarray(c0, dtype=np.float64),
-        np.ascontiguousarray(row_indptr, dtype=np.int64),
-        np.ascontiguousarray(row_target, dtype=np.int64),
-        np.ascontiguousarray(row_const, dtype=np.float64),
-        np.ascontiguousarray(D, dtype=np.float64),
-    )
+    return tuple(np.ascontiguousarray(a, dtype=d) for a, d in zip(h.arrays(), HEURISTIC_DTYPES))
 
 
 def _new_store(capacity: int) -> tuple:
@@ -215,34 +229,54 @@ def _new_store(capacity: int) -> tuple:
     )
 
 
-def _path(store: tuple, n_states: int) -> list[Step]:
-    ent_state, ent_parent, ent_edge, ent_flags, cnt = store[1], store[3], store[4], store[5], store[10]
-    steps = []
-    e = int(cnt[GOAL])
-    while e >= 0:
-        x, q = divmod(int(ent_state[e]), n_states)
-        steps.append(Step(x, q, int(ent_edge[e]), bool(ent_flags[e] & EPS)))
-        e = int(ent_parent[e])
-    return steps[::-1]
+def adopted_store(run: Search) -> tuple:
+    """The store of a search begun by the Python engine: its entries and open list as they stand.
 
-
-def _compile(prob: tuple, heur: tuple, sizes: np.ndarray, lam: float, start: np.int64) -> float:
-    """Compile the kernel (or load it from the JIT cache) with a zero-budget call; its seconds.
-
-    Done before the search clock starts so that ``runtime_s`` measures the
-    search, not numba; the compile time is reported on its own as ``jit_s``.
+    Its hash table has one empty slot, so the first :func:`kernel_step`
+    rebuilds it from the entries.  Python's ``heapq`` list is a binary heap
+    on the same keys, so it is the kernel's heap as it is.
     """
+    n, m = len(run.ent_state), len(run.heap)
+    store = (np.full(1, -1, dtype=np.int64), *_new_store(max(INITIAL_CAPACITY, n, m))[1:])
+    for array, values in zip(store[1:6], (run.ent_state, run.ent_g, run.ent_parent, run.ent_edge, run.ent_flags)):
+        array[:n] = values
+    if m:
+        for array, values in zip(store[6:10], zip(*run.heap)):
+            array[:m] = values
+    store[10][:] = (n, m, run.counter, run.expanded, run.pushed, run.reopened, 0)
+    return store
+
+
+def compile_kernel() -> bool:
+    """Compile the kernel for its one signature (or load it from numba's cache); whether it compiled.
+
+    A one-node problem with no moves, searched with a zero budget.
+    """
+    sizes = np.ones(5, dtype=np.int64)
+    sizes[2:] = 0
+    lengths = {0: 2, 3: 1, 4: 2, 8: 2, 12: 1}  # one node, one PA state, one letter, no arcs, no moves
+    prob = tuple(np.zeros(lengths.get(i, 0), dtype=d) for i, d in enumerate(PROBLEM_DTYPES))
+    heur = (np.zeros(1), np.zeros(2, dtype=np.int64), np.zeros(0, dtype=np.int64), np.zeros(0), np.zeros((0, 1)))
+    store = kernel_init(prob, heur, sizes, 1.0, _new_store(1), np.int64(0))
+    kernel_step(prob, heur, sizes, 1.0, store, np.int64(0))
+    return compiled_now(kernel_init, kernel_step)
+
+
+def search(task: ProductTask, h: HeuristicTable, watch: LimitWatch, resume: Search | None = None) -> SearchResult:
+    """A* with heuristic ``h`` on ``task``, in compiled chunks under ``watch``'s limits.
+
+    Loading (or compiling) the kernel is reported as ``jit_s`` and kept out of
+    ``runtime_s`` and of the time limit.  ``resume``: a search begun by the
+    Python engine, continued from where it stands.
+    """
+    jit_s, _ = jitcache.compile_part("kernel")
+    watch.exclude(jit_s)
     t0 = time.perf_counter()
-    kernel_step(prob, heur, sizes, lam, kernel_init(prob, heur, sizes, lam, _new_store(1), start), np.int64(0))
-    return time.perf_counter() - t0
-
-
-def search(task: ProductTask, h: HeuristicTable, watch: LimitWatch) -> SearchResult:
-    """A* with heuristic ``h`` on ``task``, in compiled chunks under ``watch``'s limits."""
     prob, heur, sizes, lam = problem_arrays(task), _heuristic_arrays(h), _sizes(task), float(task.lam)
-    jit_s = _compile(prob, heur, sizes, lam, np.int64(task.start))
-    t0 = time.perf_counter()
-    store = kernel_init(prob, heur, sizes, lam, _new_store(INITIAL_CAPACITY), np.int64(task.start))
+    if resume is None:
+        store = kernel_init(prob, heur, sizes, lam, _new_store(INITIAL_CAPACITY), np.int64(task.start))
+    else:
+        store = adopted_store(resume)
 
     def step(budget: int) -> int:
         nonlocal store
@@ -262,8 +296,9 @@ def search(task: ProductTask, h: HeuristicTable, watch: LimitWatch) -> SearchRes
         runtime_s=time.perf_counter() - t0,
     )
     if code == FOUND:
-        result.path = _path(store, task.n_states)
-        result.cost = float(store[2][cnt[GOAL]])
+        ent_state, ent_g, ent_parent, ent_edge, ent_flags = store[1:6]
+        result.path = path_of(ent_state, ent_parent, ent_edge, ent_flags, cnt[GOAL], task.n_states)
+        result.cost = float(ent_g[cnt[GOAL]])
     result.extra.update(
         optimal=h.admissible,
         reopened=int(cnt[REOPENED]),

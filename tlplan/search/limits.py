@@ -21,7 +21,8 @@ class Limits:
     Attributes
     ----------
     time_s : float, optional
-        Wall-clock seconds of search (heuristic precomputation included).
+        Wall-clock seconds of search (heuristic precomputation included,
+        loading or compiling numba code not).
     max_expanded : int, optional
         Expansions.
     memory_mb : float, optional
@@ -50,6 +51,10 @@ class LimitWatch:
         self._process = psutil.Process()
         self._rss0 = self._process.memory_info().rss
 
+    def exclude(self, seconds: float) -> None:
+        """Do not count ``seconds`` just spent (compiling) against the time limit."""
+        self.started += seconds
+
     def budget(self, expanded: int, chunk: int) -> int:
         """How many expansions the next chunk may do (at most ``chunk``)."""
         if self.limits.max_expanded is None:
@@ -71,7 +76,11 @@ class LimitWatch:
 
 
 def run_in_chunks(
-    step: Callable[[int], int], progress: Callable[[], tuple[int, int]], watch: LimitWatch, chunk: int
+    step: Callable[[int], int],
+    progress: Callable[[], tuple[int, int]],
+    watch: LimitWatch,
+    chunk: int,
+    until: int | None = None,
 ) -> tuple[int, str | None]:
     """Call ``step(budget)`` until it finds a goal, runs dry, or a limit is reached.
 
@@ -79,15 +88,19 @@ def run_in_chunks(
     :data:`EXHAUSTED` or :data:`BUDGET`; ``progress()`` gives ``(expanded,
     nbytes)`` so far.  Returns the last code and the limit reached (``None``,
     a :class:`LimitWatch` name, or ``"interrupt"`` after Ctrl-C: the chunk
-    in flight finishes first, so the statistics stay coherent).
+    in flight finishes first, so the statistics stay coherent).  With
+    ``until``, it also returns ``(BUDGET, None)`` once that many states are
+    expanded (where the ``auto`` engine hands the search over).
     """
     while True:
         expanded, nbytes = progress()
         limit = watch.reached(expanded, nbytes)
         if limit is not None:
             return BUDGET, limit
+        if until is not None and expanded >= until:
+            return BUDGET, None
         try:
-            code = step(watch.budget(expanded, chunk))
+            code = step(watch.budget(expanded, chunk if until is None else min(chunk, until - expanded)))
         except KeyboardInterrupt:
             return BUDGET, "interrupt"
         if code != BUDGET:

@@ -12,13 +12,15 @@ abstract graph over ``(PA state, target the robot is at)``.
 
 from __future__ import annotations
 
+import functools
 import time
 from dataclasses import dataclass
 
 import numpy as np
 
 from tlplan.relax.tables import LetterTables
-from tlplan.search.distances import all_pairs, arcs_graph, compile_dijkstra, distances_to_sets, nearest
+from tlplan.search import jitcache
+from tlplan.search.distances import all_pairs, arcs_graph, backend, distances_to_sets, nearest
 from tlplan.search.heuristics.memo import MEMO
 from tlplan.search.heuristics.table import HeuristicTable
 from tlplan.search.task import ProductTask
@@ -63,13 +65,16 @@ class _Targets:
 
 def build(task: ProductTask) -> HeuristicTable:
     """The admissible heuristic of ``task`` (see the module docstring)."""
-    jit_s = compile_dijkstra()
     t0 = time.perf_counter()
     tables, lam = task.tables, task.lam
     letter_moves, eps_moves = _useful_moves(tables, np.bincount(task.node_letter, minlength=tables.n_letters))
     targets = _targets(task.node_letter, np.unique(letter_moves.letter), tables.n_letters)
     sets = [nodes for nodes, row in zip(targets.nodes, targets.row) if row >= 0]
-    D, reused = MEMO.distances(task.ts, sets, distances_to_sets)  # shared by a campaign's cells on one map
+    how = backend(task.ts.n_arcs, len(sets))
+    # Loading the compiled Dijkstra is reported apart, as jit_s, not as precomputation.
+    jit_s = jitcache.compile_part("dijkstra")[0] if how == "compiled" else 0.0
+    compute = functools.partial(distances_to_sets, how=how)
+    D, reused = MEMO.distances(task.ts, sets, compute)  # shared by a campaign's cells on one map
     moves = _per_target(letter_moves, targets)
     H = _abstract_cost_to_go(tables, moves, eps_moves, _target_minima(D, targets), lam)
     E = _epsilon_closure(tables, eps_moves, lam)
@@ -83,11 +88,12 @@ def build(task: ProductTask) -> HeuristicTable:
         D=D,
         admissible=True,
         consistent=True,
-        precompute_s=time.perf_counter() - t0,
+        precompute_s=time.perf_counter() - t0 - jit_s,
         extra={
             "targets": len(targets.row),
             "distance_arrays": len(D),
             "distances_reused": reused,
+            "dijkstra": how,
             "rows": len(row_target),
             "jit_s": jit_s,
         },

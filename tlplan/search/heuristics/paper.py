@@ -11,6 +11,7 @@ import time
 
 import numpy as np
 
+from tlplan.logic.graphs import backward_distances
 from tlplan.relax.tables import LetterTables
 from tlplan.search.heuristics.table import HeuristicTable
 from tlplan.search.task import ProductTask
@@ -55,17 +56,9 @@ def build(task: ProductTask, gamma: float | None = None, d_min: np.ndarray | Non
 
 def d_min_from_tables(tables: LetterTables) -> np.ndarray:
     """Fewest PA moves (letter or deletion) from each state to an accepting one."""
-    from scipy.sparse import csr_matrix  # imported here: scipy costs start-up, and only this uses it
-    from scipy.sparse.csgraph import dijkstra
-
     rows = np.repeat(np.arange(tables.n_states * tables.n_letters), np.diff(tables.step_indptr))
     tails = np.concatenate(
         [rows // max(tables.n_letters, 1), np.repeat(np.arange(tables.n_states), np.diff(tables.eps_indptr))]
     )
     heads = np.concatenate([tables.step_dst, tables.eps_dst]).astype(np.int64)
-    # Reversed graph, unit lengths: BFS from the accepting states.
-    graph = csr_matrix((np.ones(len(tails)), (heads, tails)), shape=(tables.n_states,) * 2)
-    accepting = np.flatnonzero(tables.accepting)
-    if len(accepting) == 0:
-        return np.full(tables.n_states, np.inf)
-    return dijkstra(graph, directed=True, indices=accepting, unweighted=True, min_only=True)
+    return backward_distances(tables.n_states, zip(tails.tolist(), heads.tolist()), np.flatnonzero(tables.accepting))

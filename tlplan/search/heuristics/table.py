@@ -1,11 +1,13 @@
-"""The one array form of every heuristic, evaluable by the kernel and by plain Python."""
+"""The one array form of every heuristic, evaluable by the kernel and by plain Python.
+
+The compiled evaluation is :func:`tlplan.search.kernel.evaluate`.
+"""
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
 
 import numpy as np
-from numba import njit
 
 
 @dataclass
@@ -78,21 +80,9 @@ class HeuristicTable:
         return best
 
     def arrays(self) -> tuple:
-        """The arrays the kernel reads, in :func:`evaluate`'s order."""
+        """The arrays the kernel reads, in :func:`tlplan.search.kernel.evaluate`'s order."""
         return self.c0, self.row_indptr, self.row_target, self.row_const, self.D
 
     @property
     def nbytes(self) -> int:
         return sum(a.nbytes for a in self.arrays())
-
-
-@njit(cache=True, inline="always")
-def evaluate(heur, x, q):
-    """:meth:`HeuristicTable.__call__` for compiled code (``heur`` = :meth:`HeuristicTable.arrays`)."""
-    c0, row_indptr, row_target, row_const, D = heur
-    best = c0[q]
-    for j in range(row_indptr[q], row_indptr[q + 1]):
-        v = D[row_target[j], x] + row_const[j]
-        if v < best:
-            best = v
-    return best
