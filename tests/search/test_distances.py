@@ -15,9 +15,9 @@ from tlplan.search.distances import BACKENDS, Graph, arcs_graph, nearest_to_each
 def test_zero_length_arcs_are_arcs():
     graph = arcs_graph(3, np.array([0, 1]), np.array([1, 2]), np.array([0.0, 1.0]))
     for how in BACKENDS:
-        D, _ = nearest_to_each(graph, [[0], [2], []], how)
+        D = nearest_to_each(graph, [[0], [2], []], how)
         assert D.tolist() == [[0.0, 0.0, 1.0], [np.inf, np.inf, 0.0], [np.inf] * 3], how
-        D, _ = nearest_to_each(graph, [[2]], how, reverse=True)
+        D = nearest_to_each(graph, [[2]], how, reverse=True)
         assert D.tolist() == [[1.0, 1.0, 0.0]], how
 
 
@@ -27,7 +27,7 @@ def test_backends_agree(seed, reverse):
     rng = np.random.default_rng(seed)
     graph = ts_graph(random_ts(rng))
     sets = [rng.choice(graph.n_nodes, size=int(rng.integers(0, 4))) for _ in range(3)]
-    results = [nearest_to_each(graph, sets, how, reverse)[0] for how in BACKENDS]
+    results = [nearest_to_each(graph, sets, how, reverse) for how in BACKENDS]
     for D in results[1:]:
         np.testing.assert_allclose(D, results[0], rtol=1e-12)
 
@@ -47,6 +47,5 @@ def _arcs(graph: Graph, u: int):
 @pytest.mark.parametrize("cached, expected", [(True, "compiled"), (False, "scipy")])
 def test_small_work_runs_in_python_large_on_compiled_code_or_scipy(monkeypatch, cached, expected):
     monkeypatch.setattr(jitcache, "is_cached", lambda part: cached)
-    graph = arcs_graph(1001, np.arange(1000), np.arange(1, 1001), np.ones(1000))
-    assert distances.backend(graph, distances.PYTHON_MAX_WORK // 1000) == "python"
-    assert distances.backend(graph, distances.PYTHON_MAX_WORK // 1000 + 1) == expected
+    assert distances.backend(1000, distances.PYTHON_MAX_WORK // 1000) == "python"
+    assert distances.backend(1000, distances.PYTHON_MAX_WORK // 1000 + 1) == expected
