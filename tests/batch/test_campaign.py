@@ -92,3 +92,8 @@ def test_the_shipped_campaign_resolves_every_cell():
     assert not campaign.warnings and all(cell.error is None for cell in campaign.cells)
     assert {cell.heuristic for cell in campaign.cells} == {"admissible", "zero", "paper"}
     assert len(campaign.cells) == 5 * 5 + 2
+
+
+def test_a_missing_campaign_file_says_so(tmp_path):
+    with pytest.raises(CampaignError, match="no-such.yaml: no such campaign file"):
+        load_campaign(tmp_path / "no-such.yaml")

@@ -54,3 +54,8 @@ def test_a_file_with_other_columns_is_refused(tmp_path):
     (tmp_path / "bad.parquet").write_bytes(b"not parquet")
     with pytest.raises(ResultsFileError, match="cannot resume"):
         read_rows(tmp_path / "bad.parquet")
+
+
+def test_a_results_file_that_cannot_be_written_is_an_error(tmp_path):
+    with pytest.raises(ResultsFileError, match="cannot write the results"):
+        ResultsFile(tmp_path / "no-such-folder" / "results.csv", [])

@@ -161,6 +161,8 @@ def load_campaign(path: str | Path) -> Campaign:
         For a mistake in the campaign file (a key, a value, a glob that matches nothing).
     """
     path = Path(path)
+    if not path.is_file():
+        raise CampaignError(f"{path}: no such campaign file")
     doc = load_yaml(path, str(path))
     try:
         if not isinstance(doc.data, dict):

@@ -10,6 +10,7 @@ most those seconds, and the file is always readable.
 
 from __future__ import annotations
 
+import contextlib
 import csv
 import io
 import math
@@ -146,29 +147,39 @@ class ResultsFile:
         self.format = results_format(self.path)
         self.rows = list(kept)
         self._last_write = 0.0
-        if self.format == "parquet":
-            _pyarrow_parquet()
-            self._write_parquet()
-        else:
-            write_atomic(self.path, _csv_text(self.rows, header=True))  # drops retried rows and cut-off lines
-            self._csv = open(self.path, "a", encoding="utf-8", newline="")  # noqa: SIM115 - closed in close()
+        self._csv = None
+        with self._writing():
+            if self.format == "parquet":
+                _pyarrow_parquet()
+                self._write_parquet()
+            else:
+                write_atomic(self.path, _csv_text(self.rows, header=True))  # drops retried rows and cut-off lines
+                self._csv = open(self.path, "a", encoding="utf-8", newline="")  # noqa: SIM115 - closed in close()
 
     def add(self, row: dict) -> None:
         """Record one finished cell."""
         self.rows.append(row)
-        if self.format == "csv":
-            self._csv.write(_csv_text([row], header=False))
-            self._csv.flush()
-        elif time.monotonic() - self._last_write >= PARQUET_EVERY_S:
-            self._write_parquet()
+        with self._writing():
+            if self._csv is not None:
+                self._csv.write(_csv_text([row], header=False))
+                self._csv.flush()
+            elif time.monotonic() - self._last_write >= PARQUET_EVERY_S:
+                self._write_parquet()
 
     def close(self) -> None:
         """Write what is not yet on disk; safe to call more than once."""
-        if self.format == "csv":
-            if not self._csv.closed:
+        with self._writing():
+            if self._csv is not None:
                 self._csv.close()
-        else:
-            self._write_parquet()
+            elif self.format == "parquet":
+                self._write_parquet()
+
+    @contextlib.contextmanager
+    def _writing(self):
+        try:
+            yield
+        except OSError as err:
+            raise ResultsFileError(f"{self.path}: cannot write the results: {err.strerror or err}") from err
 
     def _write_parquet(self) -> None:
         import pyarrow as pa
