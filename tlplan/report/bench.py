@@ -123,6 +123,7 @@ def report(runs, warm_s: float, command: str, machine: str, seed: int, n_nodes: 
         "- `make bench` runs the same with the default work folder; the whole run takes about 30 minutes",
         "- every row is one whole `tlplan solve` process; `runtime s` is precompute + search"
         " with the graph already loaded, `wall s` the whole process",
+        "- campaigns (`tlplan batch`) are measured apart, by `tlplan bench --batch`: [batch-benchmarks.md](batch-benchmarks.md)",
         "",
         "## Targets",
         "",
