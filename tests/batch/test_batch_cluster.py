@@ -112,7 +112,7 @@ def test_parquet_results_hold_the_same_rows(client, problems):
 def test_cells_on_one_map_share_its_build_and_distance_tables(problems):
     memo.MEMO.clear()
     text = "problems: [tiny.yaml]\nheuristics: [admissible]\nlambdas: [1, 10, 100]\n"
-    rows = list(inline_rows(load_campaign(write_campaign(problems, text)).cells))
+    rows = [row for _cell, row in inline_rows(load_campaign(write_campaign(problems, text)).cells)]
     assert [r["status"] for r in rows] == ["optimal"] * 3
     assert rows[0]["load_s"] > 0 and [r["load_s"] for r in rows[1:]] == [0.0, 0.0]
     assert (memo.MEMO.misses, memo.MEMO.hits) == (1, 2)

@@ -27,6 +27,7 @@ def test_batch_rows_equal_tlplan_solve_and_a_rerun_skips_them(tlplan, tmp_path):
     campaign, results = write(tmp_path / "campaign.yaml", CAMPAIGN), tmp_path / "results.csv"
     run = tlplan("batch", campaign, "-o", results, "--json", "--workers", "2")
     assert run.code == 0, run.stderr
+    assert "Warning" not in run.stderr  # Dask's own chatter (a busy port 8787, ...) stays quiet
     rows = run.json()
     assert [(r["heuristic"], r["gamma"], r["status"]) for r in rows] == [
         ("admissible", None, "optimal"),

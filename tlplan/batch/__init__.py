@@ -49,7 +49,7 @@ def pending_cells(campaign: Campaign, recorded: Iterable[dict], retry_failed: bo
 
 def run_campaign(
     campaign: Campaign,
-    rows_of: Callable[[list[Cell]], Iterator[dict]],
+    rows_of: Callable[[list[Cell]], Iterator[tuple[Cell, dict]]],
     output: Path | None = None,
     retry_failed: bool = False,
     on_row: Callable[[dict], None] = lambda row: None,
@@ -60,7 +60,7 @@ def run_campaign(
     Parameters
     ----------
     rows_of : callable
-        ``rows_of(cells)`` runs the cells and yields their rows as they finish
+        ``rows_of(cells)`` runs the cells and yields ``(cell, row)`` as each finishes
         (:func:`tlplan.batch.runner.dask_rows` or :func:`~tlplan.batch.runner.inline_rows`).
     output : Path, optional
         The ``.csv`` or ``.parquet`` results file; rows already in it are kept and
@@ -79,7 +79,7 @@ def run_campaign(
     new: list[dict] = []
     on_start(len(todo))
     try:
-        for row in rows_of(todo):
+        for _cell, row in rows_of(todo):
             if results is not None:
                 results.add(row)
             new.append(row)

@@ -56,6 +56,9 @@ def dask_client(workers: int | None = None, scheduler: str | None = None):
                     processes=True,
                     host="127.0.0.1",
                     dashboard_address=None,
+                    # the scheduler serves health checks over HTTP even without a dashboard: on a free
+                    # loopback port, not on 8787, which another cluster on the machine may hold
+                    scheduler_kwargs={"dashboard_address": "127.0.0.1:0"},
                     silence_logs=logging.ERROR,
                 )
             finally:
@@ -66,14 +69,14 @@ def dask_client(workers: int | None = None, scheduler: str | None = None):
         yield client
 
 
-def inline_rows(cells: Iterable[Cell], cache_dir: str | None = None) -> Iterator[dict]:
-    """The rows of ``cells``, run one after another in this process."""
+def inline_rows(cells: Iterable[Cell], cache_dir: str | None = None) -> Iterator[tuple[Cell, dict]]:
+    """``(cell, row)`` for each of ``cells``, run one after another in this process."""
     for cell in cells:
-        yield run_cell(cell, cache_dir)
+        yield cell, run_cell(cell, cache_dir)
 
 
-def dask_rows(client, cells: Iterable[Cell], cache_dir: str | None = None) -> Iterator[dict]:
-    """The rows of ``cells`` run on ``client``'s workers, in the order they finish.
+def dask_rows(client, cells: Iterable[Cell], cache_dir: str | None = None) -> Iterator[tuple[Cell, dict]]:
+    """``(cell, row)`` for each of ``cells``, run on ``client``'s workers, in the order they finish.
 
     A cell whose worker died (Dask retries it on another first) is a row with
     status ``error``.  Closing the iterator early -- Ctrl-C -- cancels the cells
@@ -84,22 +87,24 @@ def dask_rows(client, cells: Iterable[Cell], cache_dir: str | None = None) -> It
     futures = {}
     for cell in cells:
         if cell.error is not None:  # nothing to send: its problem did not load
-            yield run_cell(cell, cache_dir)
+            yield cell, run_cell(cell, cache_dir)
             continue
         futures[client.submit(run_cell, cell, cache_dir, pure=False)] = cell
     try:
         for future in as_completed(futures):
+            cell = futures[future]
             try:
-                yield future.result()
+                row = future.result()
             except Exception as err:  # KilledWorker, a lost connection: the cell, not the campaign, fails
-                yield lost_row(futures[future], err)
+                row = lost_row(cell, err)
+            yield cell, row
     finally:
         client.cancel(list(futures))
 
 
 def cluster_rows(
     cells: list[Cell], workers: int | None = None, scheduler: str | None = None, cache_dir: str | None = None
-) -> Iterator[dict]:
+) -> Iterator[tuple[Cell, dict]]:
     """:func:`dask_rows` on a client of :func:`dask_client`, started only when there are cells to run."""
     if not cells:
         return
