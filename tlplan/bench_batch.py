@@ -24,8 +24,9 @@ import yaml
 
 from tlplan.bench import WORKLOADS, run_solve, synthetic_graph, synthetic_problem
 
-#: The gammas of the workloads campaign (the paper heuristic's fast-to-best range on 378k).
-CAMPAIGN_GAMMAS = (3000, 10000, 30000, 100000)
+#: The gammas of the workloads campaign: the paper heuristic's fast range on 378k (seconds a search), so
+#: that the campaign measures how cells are run more than the searches themselves.
+CAMPAIGN_GAMMAS = (30000, 100000, 300000, 1000000)
 #: The sweeps on one workload.
 SWEEP_WORKLOAD = "phi2-relax"
 SWEEP_GAMMAS = (1000, 3000, 10000, 30000, 100000, 300000)
