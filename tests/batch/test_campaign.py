@@ -5,6 +5,7 @@ from __future__ import annotations
 import pytest
 from batch_support import write_campaign
 
+from tlplan.batch.campaign import DEFAULT_ENGINE as ENGINE
 from tlplan.batch.campaign import CampaignError, load_campaign
 
 
@@ -15,9 +16,9 @@ def keys(campaign):
 def test_axes_cross_with_gamma_for_the_paper_heuristic_only(problems):
     path = write_campaign(problems, "problems: [plain.yaml]\nheuristics: [admissible, paper]\ngammas: [1, 4]\n")
     assert keys(load_campaign(path)) == [
-        ("plain.yaml", "admissible", "kernel", None, 1.0, None),
-        ("plain.yaml", "paper", "kernel", 1.0, 1.0, None),
-        ("plain.yaml", "paper", "kernel", 4.0, 1.0, None),
+        ("plain.yaml", "admissible", ENGINE, None, 1.0, None),
+        ("plain.yaml", "paper", ENGINE, 1.0, 1.0, None),
+        ("plain.yaml", "paper", ENGINE, 4.0, 1.0, None),
     ]
 
 
@@ -25,11 +26,11 @@ def test_open_values_come_from_each_problem(problems):
     campaign = load_campaign(write_campaign(problems, "problems: ['[pt]*.yaml']\n"))
     # plain.yaml asks for h0; tiny.yaml has lambda 2 and the default heuristic
     assert keys(campaign) == [
-        ("plain.yaml", "zero", "kernel", None, 1.0, None),
-        ("tiny.yaml", "admissible", "kernel", None, 2.0, None),
+        ("plain.yaml", "zero", ENGINE, None, 1.0, None),
+        ("tiny.yaml", "admissible", ENGINE, None, 2.0, None),
     ]
     paper = load_campaign(write_campaign(problems, "problems: [tiny.yaml]\nheuristics: paper\nlambdas: 1\n"))
-    assert keys(paper) == [("tiny.yaml", "paper", "kernel", 3.0, 1.0, None)]  # the problem's gamma
+    assert keys(paper) == [("tiny.yaml", "paper", ENGINE, 3.0, 1.0, None)]  # the problem's gamma
 
 
 def test_seeds_apply_to_problems_with_random_labels(problems):
@@ -54,8 +55,8 @@ cells:
 """
     campaign = load_campaign(write_campaign(problems, text))
     assert keys(campaign) == [
-        ("plain.yaml", "zero", "kernel", None, 1.0, None),
-        ("tiny.yaml", "paper", "kernel", 7.0, 2.0, 4),
+        ("plain.yaml", "zero", ENGINE, None, 1.0, None),
+        ("tiny.yaml", "paper", ENGINE, 7.0, 2.0, 4),
     ]
     assert [(c.time_limit, c.max_expanded) for c in campaign.cells] == [(5, None), (5, 10)]
 

@@ -33,7 +33,7 @@ from tlplan.search import ENGINES as SEARCH_ENGINES
 from tlplan.search.heuristics.paper import DEFAULT_GAMMA
 
 #: The engine of a cell when the campaign names none (``tlplan solve``'s default).
-DEFAULT_ENGINE = "kernel"
+DEFAULT_ENGINE = "auto"
 DEFAULT_HEURISTIC = "admissible"
 ENGINES = tuple(SEARCH_ENGINES)
 
