@@ -385,15 +385,27 @@ def sweep_gamma(problem_file, gammas, engine, lam, csv_file, plot_file, cache_di
 @click.argument("problem_file", type=click.Path(dir_okay=False, path_type=Path))
 @click.argument("solution_file", type=click.Path(dir_okay=False, path_type=Path))
 @click.option(
-    "-o", "--output", type=click.Path(dir_okay=False, path_type=Path), required=True, help="The PNG to write."
+    "-o",
+    "--output",
+    type=click.Path(dir_okay=False, path_type=Path),
+    required=True,
+    help="The figure to write: .png, .pdf or .svg (the format follows the extension).",
 )
+@click.option(
+    "--extent",
+    type=click.Choice(["route", "map"]),
+    default="route",
+    show_default=True,
+    help="Maps: zoom to the route with a margin, or show the whole map.",
+)
+@click.option("--dpi", type=click.IntRange(min=20, max=1200), default=None, help="Resolution of PNGs (default 150).")
 @cache_option
 @user_errors
-def plot(problem_file, solution_file, output, cache_dir):
+def plot(problem_file, solution_file, output, extent, dpi, cache_dir):
     """Draw the plan in SOLUTION_FILE on the grid or road map of PROBLEM_FILE."""
     from tlplan.commands import plot_command
 
-    sys.exit(plot_command(problem_file, solution_file, output, cache_dir))
+    sys.exit(plot_command(problem_file, solution_file, output, cache_dir, extent=extent, dpi=dpi))
 
 
 @main.group()

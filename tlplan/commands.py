@@ -134,14 +134,17 @@ def read_solution(solution_file: Path) -> dict:
     return doc
 
 
-def plot_command(problem_file: Path, solution_file: Path, output: Path, cache_dir) -> int:
-    """``tlplan plot``: draw a plan on its grid or road map as a PNG."""
+def plot_command(
+    problem_file: Path, solution_file: Path, output: Path, cache_dir, extent: str = "route", dpi: float | None = None
+) -> int:
+    """``tlplan plot``: draw a plan on its grid or road map (PNG, PDF or SVG, by the extension)."""
     from tlplan.planner import build
-    from tlplan.report.plot import plot_solution
+    from tlplan.report.plot import DPI, figure_format, plot_solution
 
+    figure_format(output)  # a wrong extension fails before any work
     doc = read_solution(solution_file)
     planning = build(load(problem_file, None, quiet=True), cache_dir)
-    plot_solution(planning, doc, output)
+    plot_solution(planning, doc, output, extent=extent, dpi=dpi or DPI)
     return EXIT_OK
 
 
@@ -163,6 +166,14 @@ def report_rows(rows: list[dict], title: str, csv_file: Path | None, quiet: bool
     emit(json.dumps(rows, indent=1) + "\n", None)
     if not quiet and sys.stderr.isatty():
         Console(stderr=True).print(rows_table(rows, title))
+
+
+def _check_figure(plot_file: Path | None) -> None:
+    """A ``--plot`` file with an extension figures cannot have fails before the searches run."""
+    if plot_file is not None:
+        from tlplan.report.plot import figure_format
+
+        figure_format(plot_file)
 
 
 def progress_bar(total: int, quiet: bool):
@@ -201,6 +212,7 @@ def sweep_gamma_command(
     from tlplan.report.sweep import parse_gammas, sweep_gamma
 
     values = parse_gammas(gammas)
+    _check_figure(plot_file)
     show_notices(quiet)
     planning = build(load(problem_file, lam, quiet), cache_dir)
     with progress_bar(len(values) + 1, quiet) as step:
@@ -236,6 +248,7 @@ def study_command(
         "env-size": ("side", "--sizes", "environment size |X| (states)"),
     }[kind]
     variants = {key: parse_values(values, option, integer=True)}
+    _check_figure(plot_file)
     show_notices(quiet)
     problem = load(problem_file, lam, quiet)
     with progress_bar(len(variants[key]), quiet) as step:

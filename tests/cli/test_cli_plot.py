@@ -19,13 +19,20 @@ formula: "F a & F b"
 
 
 def test_plot_draws_a_grid_plan(tlplan, tmp_path):
-    plan, png = tmp_path / "plan.json", tmp_path / "plan.png"
+    plan, png, pdf = tmp_path / "plan.json", tmp_path / "plan.png", tmp_path / "plan.pdf"
     assert tlplan("solve", PROBLEMS / "supermarket.yaml", "-o", plan, "-q").code == 0
-    run = tlplan("plot", PROBLEMS / "supermarket.yaml", plan, "-o", png)
+    run = tlplan("plot", PROBLEMS / "supermarket.yaml", plan, "-o", png, "--dpi", "60")
     assert run.code == 0, run.stderr
     assert png.read_bytes()[:4] == b"\x89PNG"
+    assert tlplan("plot", PROBLEMS / "supermarket.yaml", plan, "-o", pdf).code == 0
+    assert pdf.read_bytes()[:5] == b"%PDF-"
     bad = tlplan("plot", PROBLEMS / "supermarket.yaml", write(tmp_path / "bad.json", "[1]"), "-o", png)
     assert bad.code == 2 and "expected a JSON object" in bad.stderr
+    jpeg = tlplan("plot", PROBLEMS / "supermarket.yaml", plan, "-o", tmp_path / "plan.jpeg")
+    assert jpeg.code == 2 and "cannot write a figure with '.jpeg'; name it .png, .pdf or .svg" in jpeg.stderr
+    assert not (tmp_path / "plan.jpeg").exists()
+    extent = tlplan("plot", PROBLEMS / "supermarket.yaml", plan, "-o", png, "--extent", "city")
+    assert extent.code == 2 and "--extent" in extent.stderr
 
 
 @pytest.mark.skipif(not OSM_FILE.exists(), reason="no OSM extract in ../shared")
@@ -47,6 +54,17 @@ def test_solve_geojson_on_a_road_map(tlplan, tmp_path):
     assert (
         far.code == 0 and "warning: environment.start: [37.9, -122.291] is 9.2 km from the nearest node" in far.stderr
     )
+
+
+@pytest.mark.skipif(not OSM_FILE.exists(), reason="no OSM extract in ../shared")
+def test_plot_a_road_map_plan_zoomed_and_whole(tlplan, tmp_path):
+    problem, plan = write(tmp_path / "osm.yaml", OSM_PROBLEM), tmp_path / "plan.json"
+    assert tlplan("solve", problem, "-q", "-o", plan).code == 0
+    for extent in ("route", "map"):
+        svg = tmp_path / f"{extent}.svg"
+        run = tlplan("plot", problem, plan, "-o", svg, "--extent", extent)
+        assert run.code == 0, run.stderr
+        assert b"OpenStreetMap contributors" in svg.read_bytes()
 
 
 def test_solve_geojson_refuses_a_grid_before_searching(tlplan, tmp_path: Path):

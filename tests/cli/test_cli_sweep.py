@@ -31,10 +31,12 @@ def test_sweep_gamma_prints_json_rows_and_writes_csv_and_plot(tlplan, tmp_path):
     assert png.read_bytes()[:4] == b"\x89PNG"
 
 
-def test_sweep_gamma_bad_list_exits_2(tlplan):
+def test_sweep_gamma_bad_list_exits_2(tlplan, tmp_path):
     run = tlplan("sweep-gamma", PROBLEMS / "grid20.yaml", "--gammas", "0,x")
     assert run.code == 2
     assert run.stdout == "" and "--gammas: expected a number" in run.stderr and "Traceback" not in run.stderr
+    run = tlplan("sweep-gamma", PROBLEMS / "grid20.yaml", "--gammas", "0,1", "--plot", tmp_path / "fig.bmp")
+    assert run.code == 2 and run.stdout == "" and "name it .png, .pdf or .svg" in run.stderr
 
 
 def test_sweep_gamma_infeasible_exits_3(tlplan, tmp_path):

@@ -63,7 +63,7 @@ def describe_path(planning, result: SearchResult) -> dict:
     """Trajectory, relaxations used, words and the cost split of a found path."""
     ts, pa = planning.ts, planning.pa
     trajectory: list[int] = []
-    relaxations, spec_word, robot_word = [], [], []
+    relaxations, visits, spec_word, robot_word = [], [], [], []
     travel = penalty = 0.0
     for step in result.path:
         edge = pa.edges[step.edge]
@@ -77,6 +77,8 @@ def describe_path(planning, result: SearchResult) -> dict:
             robot_letter = frozenset()
         spec_word.append(sorted_letter(pa.spec_letter(step.edge, robot_letter)))
         penalty += edge.weight
+        if pa.states[edge.src][1] != pa.states[edge.dst][1] and (not visits or visits[-1] != len(trajectory) - 1):
+            visits.append(len(trajectory) - 1)  # the task's automaton moved on here
         if edge.rule_name is not None:
             relaxations.append(
                 {
@@ -93,6 +95,9 @@ def describe_path(planning, result: SearchResult) -> dict:
         **({"route": route} if route else {}),
         "trajectory": [{"node": json_key(ts.keys[i]), "pos": json_pos(ts, i)} for i in trajectory],
         "relaxations": relaxations,
+        "visits": [
+            {"step": i, "node": json_key(ts.keys[trajectory[i]]), "propositions": robot_word[i]} for i in visits
+        ],
         "spec_word": spec_word,
         "robot_word": robot_word,
     }
@@ -116,7 +121,7 @@ def solution_document(
     if result.status == "found":
         doc.update(describe_path(planning, result))
     else:
-        doc.update({"cost": None, "trajectory": [], "relaxations": [], "spec_word": [], "robot_word": []})
+        doc.update({"cost": None, "trajectory": [], "relaxations": [], "visits": [], "spec_word": [], "robot_word": []})
     if planning.ts.snapping:
         doc["snapping"] = planning.ts.snapping
     doc["stats"] = _stats(planning, result, peak_rss_mb)
