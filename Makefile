@@ -5,7 +5,7 @@ BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 TSTAMP := $(VENV)/.installed-test
 
-.PHONY: run test lint bench bench-batch install install-test mona clean
+.PHONY: run test lint bench bench-batch bench-startup install install-test mona clean
 
 $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
@@ -50,6 +50,10 @@ bench: $(STAMP)
 # Campaigns: tlplan batch on 1 and 2 workers against tlplan solve processes (about 15 minutes).
 bench-batch: $(TSTAMP)
 	$(BIN)/tlplan bench --batch --output docs/batch-benchmarks.md
+
+# First runs, cold and warm JIT cache (a few minutes): its section of docs/benchmarks.md.
+bench-startup: $(STAMP)
+	$(BIN)/tlplan bench --startup --output docs/benchmarks.md
 
 clean:
 	rm -rf $(VENV) .pytest_cache .hypothesis

@@ -176,8 +176,9 @@ def run_solve(
     cache_dir: Path,
     time_limit: float,
     lam: float | None = None,
+    env: dict | None = None,
 ) -> tuple[dict, float, str | None]:
-    """One ``tlplan solve`` process; returns its JSON document, wall time and error text."""
+    """One ``tlplan solve`` process (in ``env``, default this one's); its JSON document, wall time and error text."""
     cmd = [
         sys.executable,
         "-m",
@@ -199,7 +200,7 @@ def run_solve(
     if lam is not None:
         cmd += ["--lambda", str(lam)]
     t0 = time.perf_counter()
-    proc = subprocess.run(cmd, capture_output=True, text=True, timeout=time_limit + 600)
+    proc = subprocess.run(cmd, capture_output=True, text=True, timeout=time_limit + 600, env=env)
     wall = time.perf_counter() - t0
     if proc.returncode not in (0, 3, 4):
         return {}, wall, proc.stderr.strip().splitlines()[-1] if proc.stderr.strip() else f"exit {proc.returncode}"

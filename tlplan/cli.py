@@ -277,14 +277,45 @@ def warmup(check, quiet):
     help="Instead: campaigns of the workloads, tlplan batch on 1 and 2 workers against tlplan solve processes"
     " (make bench-batch: docs/batch-benchmarks.md).",
 )
+@click.option(
+    "--startup",
+    "startup_only",
+    is_flag=True,
+    help="Instead: first runs, with an empty JIT cache and a warm one (supermarket and the six workloads);"
+    " replaces its section of --output (make bench-startup: docs/benchmarks.md).",
+)
+@click.option(
+    "--runs",
+    type=click.IntRange(min=1),
+    default=3,
+    show_default=True,
+    help="With --startup: fresh processes per measurement.",
+)
 @user_errors
-def bench(output, workdir, seed, names, city, sweep, time_limit, nodes, batch_only):
+def bench(output, workdir, seed, names, city, sweep, time_limit, nodes, batch_only, startup_only, runs):
     """Measure the paper's Table I workloads with every engine and heuristic."""
     from rich.console import Console
 
     from tlplan.bench import run_bench
 
     console = Console(stderr=True)
+    if startup_only:
+        from tlplan.bench_startup import run_startup_bench
+        from tlplan.env.cache import default_cache_dir
+
+        text = run_startup_bench(
+            output,
+            workdir or default_cache_dir() / "bench",
+            seed,
+            nodes,
+            runs,
+            time_limit,
+            list(names) or None,
+            progress=console.log,
+        )
+        if output is None:
+            click.echo(text, nl=False)
+        return
     if batch_only:
         from tlplan.bench_batch import run_batch_bench
         from tlplan.env.cache import default_cache_dir

@@ -9,8 +9,10 @@ stands, to :mod:`tlplan.search.kernel`:
 * after :data:`HANDOFF_CACHED` expansions when numba's cache holds the kernel
   (:func:`tlplan.search.jitcache.is_cached`);
 * after :data:`HANDOFF_COMPILE` expansions when it would have to be compiled:
-  about as long in Python as the compile takes, so that a search that needs
-  the kernel waits at most twice what it would with the kernel from the start.
+  about as long in Python (some 100,000 expansions a second) as the compile
+  takes (10-15 s), the ski-rental rule -- a search that needs the kernel takes
+  at most about twice what it would with the kernel compiled from the start,
+  and one that ends before never compiles.
 
 Both engines keep the same store and do the same arithmetic, so the plan, J and
 the counts of expanded and pushed states are the kernel's, whichever ran.
@@ -28,8 +30,8 @@ from tlplan.search.task import ProductTask, SearchResult
 
 #: Expansions in Python before the hand-off when the kernel is cached (Python: some 40 ms).
 HANDOFF_CACHED = 4096
-#: Expansions in Python before the hand-off when the kernel must first be compiled.
-HANDOFF_COMPILE = 200_000
+#: Expansions in Python before the hand-off when the kernel must first be compiled (~10 s).
+HANDOFF_COMPILE = 1_000_000
 
 
 def handoff_after() -> int:
@@ -41,7 +43,10 @@ def search(task: ProductTask, h: HeuristicTable, watch: LimitWatch) -> SearchRes
     """A* with heuristic ``h`` on ``task``: Python first, then the kernel if the search grows."""
     t0 = time.perf_counter()
     run = python_astar.Search(task, h)
-    code, limit = run_in_chunks(run.step, run.progress, watch, python_astar.CHUNK, until=handoff_after())
+    # The cache is asked only once the search outgrows the smaller bound: most never do.
+    code, limit = run_in_chunks(run.step, run.progress, watch, python_astar.CHUNK, until=HANDOFF_CACHED)
+    if code == BUDGET and limit is None:
+        code, limit = run_in_chunks(run.step, run.progress, watch, python_astar.CHUNK, until=handoff_after())
     python_s = time.perf_counter() - t0
     if code != BUDGET or limit is not None:
         result = run.result(code, limit, python_s)

@@ -21,7 +21,6 @@ from __future__ import annotations
 
 import heapq
 import os
-from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 
 import numpy as np
@@ -113,6 +112,8 @@ def nearest_to_each(graph: Graph, source_sets: list, how: str | None = None, rev
         for i, sources in enumerate(sets):
             D[i] = dijkstra(matrix, directed=True, indices=sources, min_only=True) if len(sources) else np.inf
         return D
+    from concurrent.futures import ThreadPoolExecutor
+
     from tlplan.search.dijkstra_kernel import multi_source_dijkstra, transpose  # loads (or compiles) it
 
     g = Graph(*transpose(graph.indptr, graph.indices, graph.weights)) if reverse else graph

@@ -24,14 +24,11 @@ import contextlib
 import hashlib
 import importlib
 import json
-import logging
 import os
 import platform
 import sys
 import time
 from pathlib import Path
-
-log = logging.getLogger(__name__)
 
 #: The compiled parts: name -> (module, its function that compiles or loads it, what it is,
 #: about how many seconds compiling it takes on this project's 2-core machine).
@@ -115,7 +112,11 @@ def compile_part(part: str) -> tuple[float, bool]:
     module, function, what, estimate_s = PARTS[part]
     expected = not is_cached(part)
     if expected:
-        log.info("compiling %s, once (about %d s); `tlplan warmup` does this ahead of time", what, estimate_s)
+        import logging  # here: a run that compiles nothing need not load it
+
+        logging.getLogger(__name__).info(
+            "compiling %s, once (about %d s); `tlplan warmup` does this ahead of time", what, estimate_s
+        )
     t0 = time.perf_counter()
     compiled = getattr(importlib.import_module(module), function)()
     seconds = time.perf_counter() - t0

@@ -6,8 +6,6 @@ import time
 from collections.abc import Callable
 from dataclasses import dataclass
 
-import psutil
-
 #: What one chunk of search reports (the kernel returns the same codes).
 BUDGET, FOUND, EXHAUSTED = 0, 1, 2
 #: The :class:`SearchResult` status of a final code.
@@ -48,8 +46,11 @@ class LimitWatch:
     def __init__(self, limits: Limits, started: float):
         self.limits = limits
         self.started = started
-        self._process = psutil.Process()
-        self._rss0 = self._process.memory_info().rss
+        if limits.memory_mb is not None:  # psutil only for a memory limit
+            import psutil
+
+            self._process = psutil.Process()
+            self._rss0 = self._process.memory_info().rss
 
     def exclude(self, seconds: float) -> None:
         """Do not count ``seconds`` just spent (compiling) against the time limit."""
