@@ -47,7 +47,8 @@ def test_round_trip_builds_once(tmp_path, ts):
 
 def test_corrupt_entry_is_rebuilt(tmp_path, ts):
     cache = GraphCache(tmp_path)
-    (tmp_path / "k.npz").write_bytes(b"not a zip file")
+    (tmp_path / "k").mkdir()
+    (tmp_path / "k" / "meta.json").write_text("not json")
     builds = []
     cache.transition_system("k", lambda: builds.append(1) or ts)
     assert builds == [1]
@@ -111,3 +112,48 @@ def test_street_geometry_round_trips_and_old_entries_rebuild(tmp_path):
         assert cache.key("osm", [osm_file("west-oakland.osm.bz2")]) != old_key
     finally:
         cache_module.FORMAT_VERSION += 1
+
+
+def test_entries_open_memory_mapped_with_the_reversed_graph(tmp_path):
+    from tlplan.env.synthetic import road_network
+
+    ts = road_network(200, 560, seed=2)
+    cache = GraphCache(tmp_path)
+    cache.transition_system("k", lambda: ts)
+    back = cache.transition_system("k", lambda: pytest.fail("rebuilt"))
+    assert isinstance(back.indices, np.memmap) and back.indices.dtype == np.int32
+    assert isinstance(back.keys, np.ndarray) and back.index_of(17) == 16
+    assert (tmp_path / "k" / "meta.json").exists() and (tmp_path / "k" / "indices.npy").exists()
+    for forward, reverse in zip(ts.reversed(), back.reversed()):
+        assert np.array_equal(forward, reverse)
+    # the reverse of the reverse is the graph itself
+    tails = np.repeat(np.arange(ts.n_nodes), np.diff(ts.indptr))
+    rev_indptr, rev_indices, rev_weights = back.reversed()
+    rev_tails = np.repeat(np.arange(ts.n_nodes), np.diff(rev_indptr))
+    assert sorted(zip(tails, ts.indices, ts.weights)) == sorted(zip(rev_indices, rev_tails, rev_weights))
+
+
+def test_file_digests_are_remembered_until_the_file_changes(tmp_path, monkeypatch):
+    from tlplan.env import cache as cache_module
+
+    (tmp_path / "map").write_text("one")
+    cache = GraphCache(tmp_path / "cache")
+    hashed = []
+    real = cache_module.file_digest
+    monkeypatch.setattr(cache_module, "file_digest", lambda f: hashed.append(f) or real(f))
+    first = cache.key("dimacs", [tmp_path / "map"])
+    assert cache.key("dimacs", [tmp_path / "map"]) == first and len(hashed) == 1
+    (tmp_path / "map").write_text("two!")
+    assert cache.key("dimacs", [tmp_path / "map"]) != first and len(hashed) == 2
+
+
+def test_array_keys_are_found_by_binary_search():
+    from tlplan.env.ts import TransitionSystem
+
+    ts = TransitionSystem(
+        np.zeros(4, dtype=np.int64), np.zeros(0, dtype=np.int32), np.zeros(0), np.array([30, 10, 20]), np.zeros((3, 2))
+    )
+    assert [ts.index_of(k) for k in (10, 20, 30)] == [1, 2, 0]
+    for missing in (15, 40, "10", True):
+        with pytest.raises(KeyError):
+            ts.index_of(missing)

@@ -33,7 +33,7 @@ def tiny(tmp_path):
 
 def test_reads_arcs_keeping_the_shortest_parallel_arc(tiny):
     ts = read_dimacs(tiny / "g.gr", tiny / "g.co")
-    assert ts.kind == "dimacs" and ts.keys == [1, 2, 3, 4]
+    assert ts.kind == "dimacs" and ts.keys.tolist() == [1, 2, 3, 4] and ts.keys.dtype == np.int32
     heads, lengths = ts.neighbours(1)
     assert heads.tolist() == [0, 2] and lengths.tolist() == [5.0, 2.5]
     assert ts.pos.tolist() == [[10, -1], [20, -2], [30, -3], [40, -4]]
@@ -100,7 +100,7 @@ def test_second_load_comes_from_the_cache(tiny, monkeypatch):
     first = load_environment(spec, tiny, tiny / "cache")
     second = load_environment(spec, tiny, tiny / "cache")
     assert len(calls) == 1
-    assert second.keys == first.keys and np.array_equal(second.weights, first.weights)
+    assert np.array_equal(second.keys, first.keys) and np.array_equal(second.weights, first.weights)
     (tiny / "g.gr").write_text(GR.replace("a 3 4 1", "a 3 4 2"))  # new content, new entry
     assert load_environment(spec, tiny, tiny / "cache").neighbours(2)[1].tolist() == [2.0]
     assert len(calls) == 2

@@ -98,7 +98,7 @@ def _drive_way_ids(file):
 def test_osm_ts_fields():
     ts = read_osm(osm_file("west-oakland.osm.bz2"), "drive")
     assert ts.kind == "osm" and ts.meta["crs"] == "EPSG:4326" and ts.meta["network_type"] == "drive"
-    assert all(isinstance(k, int) for k in ts.keys)
+    assert all(isinstance(k, (int, np.integer)) for k in ts.keys)
     assert np.all((37.7 < ts.pos[:, 0]) & (ts.pos[:, 0] < 37.9) & (-122.4 < ts.pos[:, 1]) & (ts.pos[:, 1] < -122.2))
     assert strongly_connected(ts) and np.all(ts.weights > 0)
 
@@ -155,7 +155,7 @@ def test_cache_hit_skips_the_reader(tmp_path, monkeypatch):
     spec = {"osm": {"file": str(osm_file("west-oakland.osm.bz2"))}, "start": {"point": [37.81, -122.29]}}
     first = load_environment(spec, tmp_path, tmp_path / "cache")
     copy = load_environment(spec | {"osm": {"file": "wo.osm.bz2"}}, tmp_path, tmp_path / "cache")
-    assert len(calls) == 1 and copy.keys == first.keys
+    assert len(calls) == 1 and np.array_equal(copy.keys, first.keys)
     assert copy.meta["source"] == str(tmp_path / "wo.osm.bz2")
     load_environment(spec | {"osm": {"file": "wo.osm.bz2", "network_type": "walk"}}, tmp_path, tmp_path / "cache")
     assert len(calls) == 2
@@ -196,7 +196,7 @@ def test_place_graph_keeps_its_strong_core(tmp_path, monkeypatch):
     )
     monkeypatch.setattr(osmnx, "graph_from_place", lambda place, **kw: graph)
     ts = load_environment({"osm": {"place": "Somewhere"}, "start": {"point": [47.0, 9.5]}}, tmp_path, tmp_path)
-    assert ts.kind == "osm" and ts.keys == [1, 2, 3] and ts.keys[ts.start] == 1
+    assert ts.kind == "osm" and list(ts.keys) == [1, 2, 3] and ts.keys[ts.start] == 1
     assert ts.pos[0].tolist() == [47.0, 9.5]
 
 

@@ -1,10 +1,14 @@
 """The on-disk cache of converted graphs.
 
 Reading an OSM extract or a million-arc DIMACS file costs seconds; the CSR it
-becomes loads from an ``.npz`` in milliseconds.  An entry is keyed by the
-BLAKE2b hash of the source files' bytes and of the options that shape the
-graph (loader, network type, weight attribute...), plus :data:`FORMAT_VERSION`,
-so an edited file or a new tlplan version never sees a stale graph.
+becomes opens from the cache in milliseconds.  An entry is a folder with one
+``.npy`` file per array (plus ``meta.json``), opened memory-mapped: opening a
+24-million-node map reads nothing but the headers, and a search pages in only
+the parts of the map it touches.  Adding an array to an entry is adding a
+file.  An entry is keyed by the BLAKE2b hash of the source files' bytes and of
+the options that shape the graph (loader, network type, weight attribute...),
+plus :data:`FORMAT_VERSION`, so an edited file or a new tlplan version never
+sees a stale graph.
 
 The cache is best effort: a corrupt entry is ignored (and rebuilt), and a
 directory that cannot be written simply means nothing is cached.
@@ -15,8 +19,8 @@ from __future__ import annotations
 import hashlib
 import json
 import os
+import shutil
 import tempfile
-import zipfile
 from collections.abc import Callable, Sequence
 from pathlib import Path
 
@@ -25,7 +29,11 @@ import numpy as np
 from tlplan.env.ts import ARC_FIELDS, TransitionSystem, arc_fields
 
 #: Bump when the converted form changes (loader semantics or array layout).
-FORMAT_VERSION = 2  # 2: street geometry, arc lengths and travel times
+#: 2: street geometry, arc lengths and travel times.
+#: 3: one memory-mapped ``.npy`` per array, integer keys as an array, the reversed CSR stored.
+FORMAT_VERSION = 3
+#: The file of an entry that holds its non-array facts.
+_META = "meta.json"
 
 _CHUNK = 1 << 20
 
@@ -46,7 +54,7 @@ def file_digest(file: Path) -> str:
 
 
 class GraphCache:
-    """A directory of ``.npz`` entries.
+    """A directory of entries, each a folder of ``.npy`` arrays.
 
     Parameters
     ----------
@@ -62,19 +70,44 @@ class GraphCache:
         ident = {
             "version": FORMAT_VERSION,
             "loader": loader,
-            "files": [file_digest(f) for f in files],
+            "files": [self.digest(f) for f in files],
             "options": options,
         }
         text = json.dumps(ident, sort_keys=True, default=str)
         return f"{loader}-{hashlib.blake2b(text.encode(), digest_size=16).hexdigest()}"
 
-    def load(self, key: str) -> dict[str, np.ndarray] | None:
-        """The arrays of entry ``key``, or ``None`` if absent or unreadable."""
-        file = self.directory / f"{key}.npz"
+    def digest(self, file: Path) -> str:
+        """:func:`file_digest` of ``file``, remembered per (path, size, mtime, inode).
+
+        Hashing a 1.4 GB map takes seconds; a cached load should not.  An edit
+        changes the size or the modification time, so it is hashed again.
+        """
+        st = os.stat(file)
+        ident = f"{os.path.realpath(file)}\0{st.st_size}\0{st.st_mtime_ns}\0{st.st_ino}"
+        memo = self.directory / "digests" / hashlib.blake2b(ident.encode(), digest_size=16).hexdigest()
         try:
-            with np.load(file, allow_pickle=False) as entry:
-                return {name: entry[name] for name in entry.files}
-        except (OSError, ValueError, EOFError, KeyError, zipfile.BadZipFile):
+            known = memo.read_text()
+            if len(known) == 40:
+                return known
+        except OSError:
+            pass
+        digest = file_digest(file)
+        try:
+            memo.parent.mkdir(parents=True, exist_ok=True)
+            with tempfile.NamedTemporaryFile("w", dir=memo.parent, suffix=".tmp", delete=False) as out:
+                out.write(digest)
+            os.replace(out.name, memo)
+        except OSError:
+            pass
+        return digest
+
+    def load(self, key: str) -> dict[str, np.ndarray] | None:
+        """The arrays of entry ``key``, memory-mapped (copy on write), or ``None`` if absent or unreadable."""
+        folder = self.directory / key
+        try:
+            names = json.loads((folder / _META).read_text())["arrays"]
+            return {name: np.load(folder / f"{name}.npy", mmap_mode="c", allow_pickle=False) for name in names}
+        except (OSError, ValueError, EOFError, KeyError, TypeError):
             return None
 
     def store(self, key: str, arrays: dict[str, np.ndarray]) -> None:
@@ -82,13 +115,17 @@ class GraphCache:
         tmp = None
         try:
             self.directory.mkdir(parents=True, exist_ok=True)
-            with tempfile.NamedTemporaryFile(dir=self.directory, suffix=".tmp", delete=False) as out:
-                tmp = out.name
-                np.savez(out, **arrays)
-            os.replace(tmp, self.directory / f"{key}.npz")
+            tmp = Path(tempfile.mkdtemp(dir=self.directory, suffix=".tmp"))
+            for name, array in arrays.items():
+                np.save(tmp / f"{name}.npy", np.asarray(array), allow_pickle=False)
+            (tmp / _META).write_text(json.dumps({"version": FORMAT_VERSION, "arrays": list(arrays)}))
+            final = self.directory / key
+            if final.exists():  # a corrupt entry being rebuilt (a folder cannot be replaced in one step)
+                shutil.rmtree(final, ignore_errors=True)
+            os.replace(tmp, final)
         except OSError:
             if tmp is not None:
-                Path(tmp).unlink(missing_ok=True)
+                shutil.rmtree(tmp, ignore_errors=True)
 
     def transition_system(self, key: str, build: Callable[[], TransitionSystem], **meta: str) -> TransitionSystem:
         """The cached graph of ``key``, or ``build()`` stored under ``key``.
@@ -107,14 +144,18 @@ class GraphCache:
 
 
 def ts_to_arrays(ts: TransitionSystem) -> dict[str, np.ndarray]:
-    """The graph part of ``ts`` (no labels, no start) as plain arrays."""
+    """The graph part of ``ts`` (no labels, no start) as plain arrays, its reversed CSR included."""
     meta = {k: v for k, v in ts.meta.items() if not k.startswith("_")}
+    rev_indptr, rev_indices, rev_weights = ts.reversed()
     return {
         "indptr": ts.indptr,
         "indices": ts.indices,
         "weights": ts.weights,
         "keys": np.asarray(ts.keys),
         "pos": ts.pos,
+        "reverse_indptr": rev_indptr,
+        "reverse_indices": rev_indices,
+        "reverse_weights": rev_weights,
         "kind": np.asarray(ts.kind),
         "meta": np.asarray(json.dumps(meta)),
         **arc_fields(ts),
@@ -122,24 +163,32 @@ def ts_to_arrays(ts: TransitionSystem) -> dict[str, np.ndarray]:
 
 
 def ts_from_arrays(arrays: dict[str, np.ndarray]) -> TransitionSystem | None:
-    """Inverse of :func:`ts_to_arrays`; ``None`` if the arrays are inconsistent."""
+    """Inverse of :func:`ts_to_arrays`; ``None`` if the arrays are inconsistent.
+
+    Integer node keys stay an array (a 24-million-entry list would take
+    seconds and gigabytes); others become a list (tuples come back as lists).
+    """
     try:
         indptr, indices, keys = arrays["indptr"], arrays["indices"], arrays["keys"]
         consistent = len(keys) == len(indptr) - 1 and indptr[-1] == len(indices) == len(arrays["weights"])
         streets = {name: arrays[name] for name in ARC_FIELDS if name in arrays}
         consistent = consistent and _streets_consistent(streets, len(indices))
+        reverse = tuple(arrays[f"reverse_{name}"] for name in ("indptr", "indices", "weights"))
+        consistent = consistent and len(reverse[0]) == len(indptr) and len(reverse[1]) == len(indices)
         if not consistent:
             return None
-        return TransitionSystem(
+        ts = TransitionSystem(
             indptr=indptr,
             indices=indices,
             weights=arrays["weights"],
-            keys=keys.tolist(),
+            keys=keys if keys.ndim == 1 and keys.dtype.kind in "iu" else keys.tolist(),
             pos=arrays["pos"],
             kind=str(arrays["kind"]),
             meta=json.loads(str(arrays["meta"])),
             **streets,
         )
+        ts.meta["_reverse"] = reverse
+        return ts
     except (KeyError, ValueError, IndexError):
         return None
 

@@ -68,7 +68,8 @@ def read_dimacs(graph: Path, coordinates: Path | None = None) -> TransitionSyste
     meta = {"source": str(graph), "crs": "dimacs"}
     if coordinates is not None:
         meta["coordinates"] = str(coordinates)
-    return TransitionSystem(indptr, indices, weights, keys=list(range(1, n + 1)), pos=pos, kind="dimacs", meta=meta)
+    keys = np.arange(1, n + 1, dtype=np.int32 if n < 2**31 else np.int64)
+    return TransitionSystem(indptr, indices, weights, keys=keys, pos=pos, kind="dimacs", meta=meta)
 
 
 def write_dimacs(ts: TransitionSystem, graph: Path, coordinates: Path | None = None, comment: str = "") -> None:

@@ -45,7 +45,7 @@ def strong_part(ts: TransitionSystem) -> TransitionSystem:
     indptr, indices, weights, arcs = csr_from_arcs(
         int(keep.sum()), renumber[tails[arc_in]], renumber[ts.indices[arc_in]], ts.weights[arc_in], with_arcs=True
     )
-    keys = [k for k, kept in zip(ts.keys, keep.tolist()) if kept]
+    keys = ts.keys[keep] if isinstance(ts.keys, np.ndarray) else [k for k, kept in zip(ts.keys, keep.tolist()) if kept]
     return TransitionSystem(
         indptr,
         indices,
@@ -53,6 +53,6 @@ def strong_part(ts: TransitionSystem) -> TransitionSystem:
         keys=keys,
         pos=ts.pos[keep],
         kind=ts.kind,
-        meta=dict(ts.meta),
+        meta={k: v for k, v in ts.meta.items() if not k.startswith("_")},  # memos of the whole graph do not carry
         **select_arcs(arc_fields(ts), arc_in[arcs]),
     )

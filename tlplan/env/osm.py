@@ -162,7 +162,7 @@ def read_osm(
         indptr,
         indices,
         weights,
-        keys=ids[nodes].tolist(),
+        keys=np.asarray(ids[nodes], dtype=np.int64),
         pos=np.column_stack([lat[nodes], lon[nodes]]),
         kind="osm",
         meta={"source": str(file), "crs": "EPSG:4326", "network_type": network_type, "weight": weight},

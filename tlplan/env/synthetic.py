@@ -71,7 +71,13 @@ def road_network(n_nodes: int = 378_040, n_arcs: int = 1_131_664, seed: int = 0)
     indptr, indices, weights = csr_from_arcs(n_nodes, tails, heads, lengths)
     meta = {"crs": "synthetic", "generator": {"n_nodes": n_nodes, "n_arcs": n_arcs, "seed": seed}}
     return TransitionSystem(
-        indptr, indices, weights, keys=list(range(1, n_nodes + 1)), pos=pos, kind="dimacs", meta=meta
+        indptr,
+        indices,
+        weights,
+        keys=np.arange(1, n_nodes + 1, dtype=np.int32 if n_nodes < 2**31 else np.int64),
+        pos=pos,
+        kind="dimacs",
+        meta=meta,
     )
 
 

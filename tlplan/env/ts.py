@@ -24,8 +24,9 @@ class TransitionSystem:
     indptr : ndarray of int64, shape (n + 1,)
     indices : ndarray of int32, shape (m,)
     weights : ndarray of float64, shape (m,), all >= 0
-    keys : list
-        Node keys, JSON-serialisable (tuples become lists in JSON).
+    keys : list or ndarray of int
+        Node keys, JSON-serialisable (tuples become lists in JSON); integer
+        ids (DIMACS, cached maps) as an array, which large maps need.
     pos : ndarray of float64, shape (n, 2)
     labels : dict of str -> ndarray of int32
         For each proposition, the sorted node indices where it holds.
@@ -52,7 +53,7 @@ class TransitionSystem:
     indptr: np.ndarray
     indices: np.ndarray
     weights: np.ndarray
-    keys: list
+    keys: list | np.ndarray
     pos: np.ndarray
     labels: dict[str, np.ndarray] = field(default_factory=dict)
     start: int = 0
@@ -74,11 +75,49 @@ class TransitionSystem:
 
     def index_of(self, key: Hashable) -> int:
         """Node index of an environment key; raises ``KeyError`` if absent."""
+        if isinstance(self.keys, np.ndarray):
+            return self._array_index(key)
         lookup = self.meta.get("_index")
         if lookup is None:
             lookup = {k: i for i, k in enumerate(self.keys)}
             self.meta["_index"] = lookup
         return lookup[key]
+
+    def _array_index(self, key: Hashable) -> int:
+        # Binary search: a dict of 24 million keys would take seconds and gigabytes.
+        if isinstance(key, bool) or not isinstance(key, (int, np.integer)):
+            raise KeyError(key)
+        order = self.meta.get("_key_order")
+        if order is None:
+            keys = self.keys
+            if len(keys) < 2 or bool(np.all(keys[1:] > keys[:-1])):
+                order = (keys, None)
+            else:
+                positions = np.argsort(keys, kind="stable")
+                order = (keys[positions], positions)
+            self.meta["_key_order"] = order
+        sorted_keys, positions = order
+        j = int(np.searchsorted(sorted_keys, key))
+        if j == len(sorted_keys) or sorted_keys[j] != key:
+            raise KeyError(key)
+        return j if positions is None else int(positions[j])
+
+    def reversed(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """``(indptr, indices, weights)`` of the graph with every arc turned round.
+
+        Distances *to* a place are distances *from* it in this graph.  Arcs of a
+        node come in tail order; computed once (O(arcs)) and stored by the cache.
+        """
+        reverse = self.meta.get("_reverse")
+        if reverse is None:
+            from scipy.sparse import csr_matrix
+
+            forward = csr_matrix((self.weights, self.indices, self.indptr), shape=(self.n_nodes, self.n_nodes))
+            rev = forward.tocsc()  # the CSC of the graph is the CSR of its reverse; explicit zeros kept
+            index = np.int32 if self.n_nodes < 2**31 else np.int64
+            reverse = (rev.indptr.astype(np.int64), rev.indices.astype(index), rev.data.astype(np.float64))
+            self.meta["_reverse"] = reverse
+        return reverse
 
     def neighbours(self, i: int) -> tuple[np.ndarray, np.ndarray]:
         """Arc heads and lengths leaving node ``i`` (without the implicit self-loop)."""
@@ -123,15 +162,21 @@ class TransitionSystem:
             so the empty letter (if it occurs) is 0.  Deterministic.
         """
         props = sorted(set(props) & set(self.labels))
-        bits = np.zeros(self.n_nodes, dtype=np.int64)
-        for b, p in enumerate(props):
-            bits[self.labels[p]] |= 1 << b
-        uniq, inverse = np.unique(bits, return_inverse=True)
+        # Only labelled nodes are looked at: on a continental map they are a handful.
+        chunks = [np.asarray(self.labels[p], dtype=np.int64) for p in props]
+        labelled = np.unique(np.concatenate(chunks)) if chunks else np.zeros(0, dtype=np.int64)
+        bits = np.zeros(len(labelled), dtype=np.int64)
+        for b, nodes in enumerate(chunks):
+            bits[np.searchsorted(labelled, nodes)] |= 1 << b
+        codes = np.append(bits, 0) if len(labelled) < self.n_nodes else bits  # the unlabelled nodes' letter
+        uniq, inverse = np.unique(codes, return_inverse=True)
         letter_sets = [frozenset(p for b, p in enumerate(props) if code >> b & 1) for code in uniq]
         order = sorted(range(len(uniq)), key=lambda c: (len(letter_sets[c]) > 0, sorted(letter_sets[c])))
         rank = np.empty(len(uniq), dtype=np.int32)
         rank[order] = np.arange(len(uniq), dtype=np.int32)
-        return rank[inverse].astype(np.int32), [letter_sets[c] for c in order]
+        letter_of_node = np.zeros(self.n_nodes, dtype=np.int32)  # the empty letter, 0 whenever it occurs
+        letter_of_node[labelled] = rank[inverse[: len(labelled)]]
+        return letter_of_node, [letter_sets[c] for c in order]
 
 
 def _contains(sorted_nodes: np.ndarray, i: int) -> bool:

@@ -163,4 +163,7 @@ def distances_to_sets(ts: TransitionSystem, node_sets: list, how: str | None = N
     distance *from* it with every arc turned round); ``how`` as in
     :func:`nearest_to_each`, default ``backend(ts.n_arcs, len(node_sets))``.
     """
-    return nearest_to_each(ts_graph(ts), node_sets, how or backend(ts.n_arcs, len(node_sets)), reverse=True)
+    # The reversed CSR is stored with a cached map: no transpose per solve.
+    indptr, indices, weights = ts.reversed()
+    reverse = Graph(np.asarray(indptr, dtype=np.int64), np.asarray(indices, dtype=np.int64), np.asarray(weights))
+    return nearest_to_each(reverse, node_sets, how or backend(ts.n_arcs, len(node_sets)))
