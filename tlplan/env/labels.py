@@ -141,6 +141,8 @@ class NodeResolver:
             raise ProblemError(f"cell [{cell[0]}, {cell[1]}] is an obstacle", path=path) from None
 
     def _node_id(self, value: Any, path: tuple) -> int:
+        if isinstance(value, np.integer):  # a key taken from ts.keys (an array on maps)
+            value = int(value)
         if isinstance(value, bool) or not isinstance(value, (int, str)):
             raise ProblemError(f"expected a node id, got {value!r}", path=path)
         # YAML may hand over 123 for a graph whose ids are strings, or "123" for int ids.
