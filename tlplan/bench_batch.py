@@ -4,10 +4,12 @@ one ``tlplan solve`` process per cell.
 Two measurements, each of whole processes timed from outside:
 
 * the six 378k workloads x :data:`CAMPAIGN_GAMMAS` (paper heuristic) as one
-  campaign on 1 and on 2 workers, and as sequential ``tlplan solve`` processes;
+  campaign in one process (``--workers 0``), on 1 and on 2 Dask workers, and as
+  sequential ``tlplan solve`` processes;
 * one workload swept over six gammas (paper heuristic) and six lambdas
-  (admissible heuristic, whose distance tables the workers keep): the campaign
-  on one worker against one solve plus the six searches, and against six solves.
+  (admissible heuristic, whose distance tables a worker keeps): the campaign in
+  one process and on one worker, against one solve plus the six searches, and
+  against six solves.
 """
 
 from __future__ import annotations
@@ -105,8 +107,8 @@ def run_batch_bench(
     )
     cells = [(p, "paper", g, None) for p in problems.values() for g in CAMPAIGN_GAMMAS]
     workloads = []
-    for workers in (1, 2):
-        progress(f"workloads campaign, {workers} worker(s)")
+    for workers in (0, 1, 2):
+        progress(f"workloads campaign, --workers {workers}")
         workloads.append(time_batch(campaign, workers, cache_dir, f"`tlplan batch --workers {workers}`"))
     progress("workloads campaign, sequential tlplan solve")
     workloads.append(time_solves(cells, cache_dir, time_limit, "sequential `tlplan solve` processes"))
@@ -116,11 +118,11 @@ def run_batch_bench(
     for axis, heuristic, values in (("gammas", "paper", SWEEP_GAMMAS), ("lambdas", "admissible", SWEEP_LAMBDAS)):
         progress(f"{SWEEP_WORKLOAD}: six {axis}")
         path = write_campaign(workdir / f"campaign-{axis}.yaml", [one], heuristic, time_limit, **{axis: values})
-        batch = time_batch(path, 1, cache_dir, "`tlplan batch --workers 1`")
+        batches = [time_batch(path, n, cache_dir, f"`tlplan batch --workers {n}` (6 cells)") for n in (0, 1)]
         cells = [(one, heuristic, v if axis == "gammas" else None, v if axis == "lambdas" else None) for v in values]
         solves = time_solves(cells, cache_dir, time_limit, "six `tlplan solve` processes")
         single = time_solves(cells[:1], cache_dir, time_limit, "one `tlplan solve`")
-        sweeps[axis] = (heuristic, values, batch, solves, single)
+        sweeps[axis] = (heuristic, values, batches, solves, single)
 
     text = report(workloads, sweeps, command=_command(), n_nodes=n_nodes, seed=seed)
     if output is not None:

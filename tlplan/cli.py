@@ -522,9 +522,10 @@ def study_env_size(problem_file, sizes, gamma, engine, lam, csv_file, plot_file,
 @click.option("--json", "as_json", is_flag=True, help="Print the campaign's rows as JSON on stdout at the end.")
 @click.option(
     "--workers",
-    type=click.IntRange(min=1),
+    type=click.IntRange(min=0),
     default=None,
-    help="Worker processes of the local Dask cluster (default: one per core).",
+    help="Worker processes of the local Dask cluster (default: one per core); 0 runs the cells one after"
+    " another in this process, without Dask.",
 )
 @click.option(
     "--scheduler",

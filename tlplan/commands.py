@@ -281,7 +281,7 @@ def batch_command(
     import json
 
     from tlplan.batch import load_campaign, run_campaign
-    from tlplan.batch.runner import cluster_rows, require_distributed
+    from tlplan.batch.runner import cluster_rows, inline_rows, require_distributed
     from tlplan.errors import TlplanError
     from tlplan.report.output import emit
     from tlplan.report.rows import results_format
@@ -290,7 +290,8 @@ def batch_command(
         raise TlplanError("nothing to write: give -o results.csv (or .parquet) and/or --json")
     if output is not None:
         results_format(output)
-    require_distributed()
+    if workers != 0:
+        require_distributed()
     campaign = load_campaign(campaign_file)
     if time_limit is not None:
         campaign.cells = [dataclasses.replace(cell, time_limit=time_limit) for cell in campaign.cells]
@@ -298,7 +299,10 @@ def batch_command(
         for warning in campaign.warnings:
             print(f"warning: {warning}", file=sys.stderr)
     cache = str(cache_dir) if cache_dir is not None else None
-    rows_of = functools.partial(cluster_rows, workers=workers, scheduler=scheduler, cache_dir=cache)
+    if workers == 0:  # in this process, one cell after another: no cluster to start
+        rows_of = functools.partial(inline_rows, cache_dir=cache)
+    else:
+        rows_of = functools.partial(cluster_rows, workers=workers, scheduler=scheduler, cache_dir=cache)
     with batch_progress(quiet) as (on_start, on_row):
         try:
             run = run_campaign(campaign, rows_of, output, retry_failed, on_row=on_row, on_start=on_start)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import os
 import signal
 import subprocess
@@ -43,13 +44,21 @@ def test_batch_rows_equal_tlplan_solve_and_a_rerun_skips_them(tlplan, tmp_path):
     assert again.code == 0 and "2 cells, 0 run, 2 already recorded, 0 failed" in again.stderr
 
 
-def test_batch_without_dask_or_with_a_bad_campaign_exits_2(tlplan, tmp_path):
+def test_batch_without_dask_exits_2_unless_in_process_and_a_bad_campaign_exits_2(tlplan, tmp_path):
     campaign = write(tmp_path / "campaign.yaml", CAMPAIGN)
     no_dask = "import sys; sys.modules['distributed'] = None; from tlplan.cli import main; main()"
     proc = subprocess.run(
         [sys.executable, "-c", no_dask, "batch", str(campaign), "--json"], capture_output=True, text=True, cwd=ROOT
     )
     assert proc.returncode == 2 and "pip install 'tlplan[batch]'" in proc.stderr and "Traceback" not in proc.stderr
+    proc = subprocess.run(  # --workers 0: in this process, no Dask needed
+        [sys.executable, "-c", no_dask, "batch", str(campaign), "--json", "--workers", "0"],
+        capture_output=True,
+        text=True,
+        cwd=ROOT,
+    )
+    assert proc.returncode == 0, proc.stderr
+    assert [r["status"] for r in json.loads(proc.stdout)] == ["optimal", "feasible"]
     bad = tlplan("batch", write(tmp_path / "bad.yaml", "problems: [none*.yaml]\n"), "--json")
     assert bad.code == 2 and "bad.yaml:1: problems[0]: 'none*.yaml' matches no file" in bad.stderr
     assert tlplan("batch", campaign, "-o", tmp_path / "results.txt").code == 2

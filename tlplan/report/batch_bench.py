@@ -35,8 +35,8 @@ def workloads_table(workloads: list) -> list[str]:
     return lines
 
 
-def sweep_table(batch, solves, single) -> list[str]:
-    searches = batch.total("runtime_s")
+def sweep_table(batches, solves, single) -> list[str]:
+    searches = batches[0].total("runtime_s")
 
     def row(label, wall, t, runtime):
         return (
@@ -47,9 +47,9 @@ def sweep_table(batch, solves, single) -> list[str]:
     return [
         "| how | wall s | Σ runtime_s | Σ precompute_s | Σ load_s | load average (1 min) |",
         "|---|---|---|---|---|---|",
-        row(f"{batch.label} (6 cells)", batch.wall_s, batch, searches),
+        *(row(batch.label, batch.wall_s, batch, batch.total("runtime_s")) for batch in batches),
         row(solves.label, solves.wall_s, solves, solves.total("runtime_s")),
-        row(f"{single.label} + the campaign's six searches", single.wall_s + searches, single, searches),
+        row(f"{single.label} + the six searches of `--workers 0`", single.wall_s + searches, single, searches),
     ]
 
 
@@ -68,8 +68,9 @@ def report(workloads: list, sweeps: dict, command: str, n_nodes: int, seed: int)
         " (1 minute, before → after each row) say how busy it was",
         f"- date: {datetime.date.today().isoformat()}",
         f"- synthetic graph: {n_nodes:,} nodes, seed {seed} (the workloads of benchmarks.md)",
-        "- every row is timed from outside, whole processes: `tlplan batch` starts its local cluster"
-        " (about 2 s) inside its wall time; each `tlplan solve` loads the graph and the JIT cache itself",
+        "- every row is timed from outside, whole processes: `tlplan batch` starts (and closes) its local"
+        " Dask cluster inside its wall time, `--workers 0` runs the cells in its own process without one;"
+        " each `tlplan solve` loads the graph and the JIT cache itself",
         "",
         f"## Six workloads × {len(CAMPAIGN_GAMMAS)} gammas",
         "",
@@ -81,14 +82,14 @@ def report(workloads: list, sweeps: dict, command: str, n_nodes: int, seed: int)
         f"## Sweeps of one workload ({SWEEP_WORKLOAD})",
         "",
     ]
-    for axis, (heuristic, values, batch, solves, single) in sweeps.items():
+    for axis, (heuristic, values, batches, solves, single) in sweeps.items():
         name = "γ" if axis == "gammas" else "λ"
         lines += [
             f"### six {name} values, {heuristic} heuristic",
             "",
-            f"{name} = {', '.join(f'{v:g}' for v in values)}. Costs agree: {_agree([batch, solves])}.",
+            f"{name} = {', '.join(f'{v:g}' for v in values)}. Costs agree: {_agree([*batches, solves])}.",
             "",
-            *sweep_table(batch, solves, single),
+            *sweep_table(batches, solves, single),
             "",
         ]
     return "\n".join(lines)
