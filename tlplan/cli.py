@@ -372,6 +372,13 @@ def report_options(command):
             default=None,
             help="Also draw cost, runtime and nodes expanded as a PNG here.",
         ),
+        click.option(
+            "--workers",
+            type=click.IntRange(min=0),
+            default=None,
+            help="Run the searches on a local Dask cluster of N worker processes, as tlplan batch does"
+            " (default: one after another in this process).",
+        ),
         cache_option,
         click.option("-q", "--quiet", is_flag=True, help="No progress bar, table or warnings on stderr."),
     ]
@@ -390,7 +397,7 @@ def report_options(command):
 )
 @report_options
 @user_errors
-def sweep_gamma(problem_file, gammas, engine, lam, csv_file, plot_file, cache_dir, quiet):
+def sweep_gamma(problem_file, gammas, engine, lam, csv_file, plot_file, workers, cache_dir, quiet):
     """Solve PROBLEM_FILE with h0, then with the paper heuristic at each gamma (the paper's Fig. 3).
 
     Prints one row per search (J, relative error to h0, expanded, pushed,
@@ -408,6 +415,7 @@ def sweep_gamma(problem_file, gammas, engine, lam, csv_file, plot_file, cache_di
             csv_file=csv_file,
             plot_file=plot_file,
             quiet=quiet,
+            workers=workers,
         )
     )
 
@@ -457,7 +465,7 @@ def study():
 )
 @report_options
 @user_errors
-def study_random_labels(problem_file, seeds, gamma, engine, lam, csv_file, plot_file, cache_dir, quiet):
+def study_random_labels(problem_file, seeds, gamma, engine, lam, csv_file, plot_file, workers, cache_dir, quiet):
     """Re-place PROBLEM_FILE's random_labels with each seed; solve with h0 and gamma*d_min (Fig. 6a)."""
     from tlplan.commands import study_command
 
@@ -473,6 +481,7 @@ def study_random_labels(problem_file, seeds, gamma, engine, lam, csv_file, plot_
             csv_file=csv_file,
             plot_file=plot_file,
             quiet=quiet,
+            workers=workers,
         )
     )
 
@@ -490,7 +499,7 @@ def study_random_labels(problem_file, seeds, gamma, engine, lam, csv_file, plot_
 )
 @report_options
 @user_errors
-def study_env_size(problem_file, sizes, gamma, engine, lam, csv_file, plot_file, cache_dir, quiet):
+def study_env_size(problem_file, sizes, gamma, engine, lam, csv_file, plot_file, workers, cache_dir, quiet):
     """Resize PROBLEM_FILE's grid to each N x N; solve with h0 and gamma*d_min (Fig. 6b)."""
     from tlplan.commands import study_command
 
@@ -506,6 +515,7 @@ def study_env_size(problem_file, sizes, gamma, engine, lam, csv_file, plot_file,
             csv_file=csv_file,
             plot_file=plot_file,
             quiet=quiet,
+            workers=workers,
         )
     )
 

@@ -205,24 +205,42 @@ def sweep_gamma_command(
     csv_file: Path | None,
     plot_file: Path | None,
     quiet: bool,
+    workers: int | None = None,
 ) -> int:
-    """``tlplan sweep-gamma``: h0, then the paper heuristic at each gamma, on one built problem."""
-    from tlplan.planner import build
+    """``tlplan sweep-gamma``: h0, then the paper heuristic at each gamma, as cells of one
+    problem (built once per process), in this process or on ``workers`` Dask workers."""
+    from tlplan.batch.sweeps import sweep_cells, sweep_rows
     from tlplan.report.sweep import exit_status as sweep_status
-    from tlplan.report.sweep import parse_gammas, sweep_gamma
+    from tlplan.report.sweep import parse_gammas
 
     values = parse_gammas(gammas)
     _check_figure(plot_file)
+    rows_of = cell_runner(workers, cache_dir)
     show_notices(quiet)
-    planning = build(load(problem_file, lam, quiet), cache_dir)
-    with progress_bar(len(values) + 1, quiet) as step:
-        rows = sweep_gamma(planning, values, engine, progress=step)
-    report_rows(rows, f"tlplan sweep-gamma: {planning.problem.name}", csv_file, quiet)
+    problem = load(problem_file, lam, quiet)
+    cells = sweep_cells(problem, values, engine)
+    with progress_bar(len(cells), quiet) as step:
+        rows = sweep_rows(cells, rows_of, progress=step)
+    report_rows(rows, f"tlplan sweep-gamma: {problem.name}", csv_file, quiet)
     if plot_file is not None and len(rows) > 1:
         from tlplan.report.plot import plot_sweep
 
-        plot_sweep(rows, plot_file, f"{planning.problem.name}: γ sweep ({engine})")
+        plot_sweep(rows, plot_file, f"{problem.name}: γ sweep ({engine})")
     return sweep_status(rows)
+
+
+def cell_runner(workers: int | None, cache_dir):
+    """How ``sweep-gamma`` and ``study`` run their cells: in this process (no ``--workers``,
+    or 0), else on a local Dask cluster of that many workers -- as ``tlplan batch`` does."""
+    import functools
+
+    from tlplan.batch.runner import cluster_rows, inline_rows, require_distributed
+
+    cache = str(cache_dir) if cache_dir is not None else None
+    if not workers:
+        return functools.partial(inline_rows, cache_dir=cache)
+    require_distributed()
+    return functools.partial(cluster_rows, workers=workers, cache_dir=cache)
 
 
 def study_command(
@@ -237,22 +255,26 @@ def study_command(
     csv_file: Path | None,
     plot_file: Path | None,
     quiet: bool,
+    workers: int | None = None,
 ) -> int:
     """``tlplan study random-labels|env-size``: h0 against the paper heuristic over
     ``random_labels`` seeds or ``N x N`` grid sizes (the paper's Fig. 6)."""
+    from tlplan.batch.sweeps import study_cells, sweep_rows
     from tlplan.report.sweep import exit_status as study_status
-    from tlplan.report.sweep import parse_values, study
+    from tlplan.report.sweep import parse_values
 
     key, option, xlabel = {
         "random-labels": ("seed", "--seeds", "random_labels seed"),
         "env-size": ("side", "--sizes", "environment size |X| (states)"),
     }[kind]
-    variants = {key: parse_values(values, option, integer=True)}
+    variants = parse_values(values, option, integer=True)
     _check_figure(plot_file)
+    rows_of = cell_runner(workers, cache_dir)
     show_notices(quiet)
     problem = load(problem_file, lam, quiet)
-    with progress_bar(len(variants[key]), quiet) as step:
-        rows = study(problem, variants, gamma, engine, cache_dir, progress=step)
+    cells = study_cells(problem, key, variants, gamma, engine)
+    with progress_bar(len(cells), quiet) as step:
+        rows = sweep_rows(cells, rows_of, progress=step, variant=key)
     title = f"tlplan study {kind}: {problem.name}, γ={gamma:g}"
     report_rows(rows, title, csv_file, quiet)
     if plot_file is not None:

@@ -62,3 +62,18 @@ def test_study_env_size_and_random_labels(tlplan, tmp_path):
     assert [r["variant"] for r in run.json()] == [1, 1, 2, 2, 3, 3]
     run = tlplan("study", "random-labels", PROBLEMS / "supermarket.yaml", "--seeds", "1")
     assert run.code == 2 and "random_labels" in run.stderr
+
+
+def test_workers_give_the_rows_of_the_in_process_run(tlplan, tmp_path):
+    def stable(rows):
+        return [{k: v for k, v in r.items() if k != "runtime_s"} for r in rows]
+
+    sweep = ("sweep-gamma", PROBLEMS / "grid20-relax.yaml", "--gammas", "0,15", "-q")
+    here, there = tlplan(*sweep), tlplan(*sweep, "--workers", "2")
+    assert here.code == there.code == 0, there.stderr
+    assert stable(there.json()) == stable(here.json())
+    problem = write(tmp_path / "tiny.yaml", TINY)
+    study = ("study", "random-labels", problem, "--seeds", "1:3:1", "-q")
+    here, there = tlplan(*study), tlplan(*study, "--workers", "2")
+    assert here.code == there.code == 0, there.stderr
+    assert stable(there.json()) == stable(here.json()) and [r["variant"] for r in here.json()] == [1, 1, 2, 2, 3, 3]
