@@ -1,7 +1,8 @@
 """The ``tlplan`` command line: thin click commands over the library.
 
-JSON goes to stdout, human summaries to stderr.  Exit status: 0 solved (or
-verified), 1 a plan that fails ``verify`` (``batch``: some cell failed), 2 bad input, 3 infeasible, 4 a limit
+JSON goes to stdout, human summaries to stderr.  Exit status
+(:mod:`tlplan.settings`): 0 solved (or verified), 1 a plan that fails
+``verify`` (``batch``: some cell failed), 2 bad input, 3 infeasible, 4 a limit
 was reached, 130 interrupted.
 """
 
@@ -15,11 +16,7 @@ from pathlib import Path
 import click
 
 from tlplan.errors import TlplanError
-
-EXIT_OK, EXIT_INVALID, EXIT_INPUT, EXIT_INFEASIBLE, EXIT_LIMIT, EXIT_INTERRUPT = 0, 1, 2, 3, 4, 130
-
-HEURISTICS = ("admissible", "zero", "paper")
-ENGINES = ("auto", "kernel", "python", "reference", "explicit")
+from tlplan.settings import DEFAULT_ENGINE, DEFAULT_GAMMA, DEFAULT_LAMBDA, ENGINES, EXIT_INTERRUPT, HEURISTICS
 
 
 def user_errors(command):
@@ -60,7 +57,7 @@ def search_options(command):
         click.option(
             "--engine",
             type=click.Choice(ENGINES),
-            default="auto",
+            default=DEFAULT_ENGINE,
             show_default=True,
             help="auto (Python, handing large searches to the compiled kernel), kernel (compiled), python "
             "(the kernel's search, not compiled), reference (the paper's Alg. 1) or explicit (networkx product).",
@@ -69,14 +66,15 @@ def search_options(command):
             "--gamma",
             type=click.FloatRange(min=0),
             default=None,
-            help="Scale of the paper heuristic (default: the problem's gamma:, else 10).",
+            help=f"Scale of the paper heuristic (default: the problem's gamma:, else {DEFAULT_GAMMA:g}).",
         ),
         click.option(
             "--lambda",
             "lam",
             type=click.FloatRange(min=0),
             default=None,
-            help="Weight of the relaxation penalty in J = travel + lambda*penalty (default: the problem's lambda:, else 1).",
+            help="Weight of the relaxation penalty in J = travel + lambda*penalty "
+            f"(default: the problem's lambda:, else {DEFAULT_LAMBDA:g}).",
         ),
         click.option(
             "--time-limit", type=click.FloatRange(min=0), default=None, help="Stop after S seconds of search."
@@ -347,7 +345,7 @@ def report_options(command):
         click.option(
             "--engine",
             type=click.Choice(ENGINES),
-            default="auto",
+            default=DEFAULT_ENGINE,
             show_default=True,
             help="Search engine of every run.",
         ),
@@ -356,7 +354,7 @@ def report_options(command):
             "lam",
             type=click.FloatRange(min=0),
             default=None,
-            help="Weight of the relaxation penalty (default: the problem's lambda:, else 1).",
+            help=f"Weight of the relaxation penalty (default: the problem's lambda:, else {DEFAULT_LAMBDA:g}).",
         ),
         click.option(
             "--csv",

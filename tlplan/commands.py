@@ -6,21 +6,10 @@ Each function returns the process exit status; user mistakes raise
 
 from __future__ import annotations
 
-import resource
 import sys
 from pathlib import Path
 
-EXIT_OK, EXIT_INFEASIBLE, EXIT_LIMIT = 0, 3, 4
-DEFAULT_HEURISTIC = "admissible"
-
-
-def peak_rss_mb() -> float:
-    """Peak resident memory of this process so far (Linux reports KiB)."""
-    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
-
-
-def exit_status(doc: dict) -> int:
-    return {"optimal": EXIT_OK, "feasible": EXIT_OK, "infeasible": EXIT_INFEASIBLE}.get(doc["status"], EXIT_LIMIT)
+from tlplan.settings import EXIT_INVALID, EXIT_OK, STATUS_EXIT
 
 
 def show_notices(quiet: bool) -> None:
@@ -70,23 +59,21 @@ def solve_command(
     quiet,
 ) -> int:
     """``tlplan solve``: one problem, one search, the JSON document out."""
-    from tlplan.planner import build, run_search
+    from tlplan.api import search
+    from tlplan.planner import build
     from tlplan.report.output import emit
-    from tlplan.report.solution import dumps, solution_document
-    from tlplan.search import Limits
+    from tlplan.report.solution import dumps
+    from tlplan.search.limits import Limits
 
     show_notices(quiet)
-    problem = load(problem_file, lam, quiet)
-    heuristic = heuristic or problem.heuristic or DEFAULT_HEURISTIC
-    planning = build(problem, cache_dir)
-    if geojson is not None:
+    planning = build(load(problem_file, lam, quiet), cache_dir)
+    if geojson is not None:  # refused before the search, not after it
         from tlplan.report.geojson import check_geographic
 
         check_geographic(planning.ts)
     limits = Limits(time_s=time_limit, max_expanded=max_expanded, memory_mb=memory_limit)
-    result = run_search(planning, heuristic, engine, gamma, limits)
-    gamma_used = result.extra.get("gamma")
-    doc = solution_document(planning, result, heuristic, engine, gamma_used, peak_rss_mb())
+    plan = search(planning, heuristic=heuristic, engine=engine, gamma=gamma, limits=limits)
+    doc = plan.to_dict()
     emit(dumps(doc), output)
     if geojson is not None:
         from tlplan.report.geojson import write_geojson
@@ -96,24 +83,19 @@ def solve_command(
         from tlplan.report.table import print_summary
 
         print_summary(doc)
-    return exit_status(doc)
+    return STATUS_EXIT[plan.status]
 
 
 def verify_command(problem_file: Path, solution_file: Path, cache_dir, quiet: bool) -> int:
     """``tlplan verify``: re-check a plan independently of the search; 0 valid, 1 not."""
-    from tlplan.planner import build_specification, load_env
-    from tlplan.verify import Violation, verify_plan
+    from tlplan.api import verify
 
     problem = load(problem_file, None, quiet=True)
     doc = read_solution(solution_file)
-    lam = doc.get("lambda", problem.lam)
-    ts = load_env(problem, cache_dir)
-    dfa, wfse = build_specification(problem)  # verify needs no product automaton
-    try:
-        verify_plan(ts, dfa, wfse, float(lam), doc)
-    except Violation as violation:
-        print(f"invalid: {violation}", file=sys.stderr)
-        return 1
+    verdict = verify(problem, doc, cache_dir=cache_dir)
+    if not verdict:
+        print(f"invalid: {verdict.reason}", file=sys.stderr)
+        return EXIT_INVALID
     if not quiet:
         print(f"valid: {len(doc['trajectory'])} steps, cost {doc['cost']['total']:.10g}", file=sys.stderr)
     return EXIT_OK
@@ -210,8 +192,8 @@ def sweep_gamma_command(
     """``tlplan sweep-gamma``: h0, then the paper heuristic at each gamma, as cells of one
     problem (built once per process), in this process or on ``workers`` Dask workers."""
     from tlplan.batch.sweeps import sweep_cells, sweep_rows
-    from tlplan.report.sweep import exit_status as sweep_status
-    from tlplan.report.sweep import parse_gammas
+    from tlplan.studies import exit_status as sweep_status
+    from tlplan.studies import parse_gammas
 
     values = parse_gammas(gammas)
     _check_figure(plot_file)
@@ -260,8 +242,8 @@ def study_command(
     """``tlplan study random-labels|env-size``: h0 against the paper heuristic over
     ``random_labels`` seeds or ``N x N`` grid sizes (the paper's Fig. 6)."""
     from tlplan.batch.sweeps import study_cells, sweep_rows
-    from tlplan.report.sweep import exit_status as study_status
-    from tlplan.report.sweep import parse_values
+    from tlplan.studies import exit_status as study_status
+    from tlplan.studies import parse_values
 
     key, option, xlabel = {
         "random-labels": ("seed", "--seeds", "random_labels seed"),

@@ -3,11 +3,13 @@ prints its message (no traceback) and exits with its ``exit_code``."""
 
 from __future__ import annotations
 
+from tlplan.settings import EXIT_INPUT
+
 
 class TlplanError(Exception):
     """Base class of every error caused by the user's input (exit status 2)."""
 
-    exit_code = 2
+    exit_code = EXIT_INPUT
 
 
 class FormulaError(TlplanError):

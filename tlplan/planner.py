@@ -1,6 +1,7 @@
 """The pipeline: a validated problem -> environment and automata -> search task.
 
-This is the one place where the layers meet; ``cli.py`` and ``bench`` call it.
+This is the one place where the layers meet; the library API (``tlplan.api``)
+and the studies call it.
 """
 
 from __future__ import annotations
@@ -17,6 +18,7 @@ from tlplan.relax.product import RelaxedAutomaton, relaxed_product
 from tlplan.relax.wfse import WFSE
 from tlplan.search import Limits, solve
 from tlplan.search.task import ProductTask, SearchResult
+from tlplan.settings import DEFAULT_ENGINE, resolve_search
 
 
 @dataclass
@@ -72,10 +74,11 @@ def load_env(problem: Problem, cache_dir: Path | None = None) -> TransitionSyste
         return load_environment(problem.environment, problem.base_dir, cache_dir)
 
 
-def build(problem: Problem, cache_dir: Path | None = None) -> Planning:
-    """Load the environment, build the automata and the product task."""
+def build(problem: Problem, cache_dir: Path | None = None, *, ts: TransitionSystem | None = None) -> Planning:
+    """Load the environment (unless ``ts`` is given), build the automata and the product task."""
     t0 = time.perf_counter()
-    ts = load_env(problem, cache_dir)
+    if ts is None:
+        ts = load_env(problem, cache_dir)
     t1 = time.perf_counter()
     dfa, wfse, pa = build_automata(problem)
     node_letter, letters = ts.node_letters(pa.props)
@@ -87,18 +90,19 @@ def build(problem: Problem, cache_dir: Path | None = None) -> Planning:
 
 def run_search(
     planning: Planning,
-    heuristic: str,
-    engine: str,
-    gamma: float | None,
+    heuristic: str | None = None,
+    engine: str | None = None,
+    gamma: float | None = None,
     limits: Limits | None = None,
 ) -> SearchResult:
-    """Search the product of a built problem with one engine and heuristic."""
-    if heuristic == "paper" and gamma is None:
-        gamma = planning.problem.gamma
+    """Search the product of a built problem with one engine and heuristic
+    (None: the problem's choice, else the default; see :func:`tlplan.settings.resolve_search`)."""
+    chosen = resolve_search(planning.problem, heuristic=heuristic, gamma=gamma)
     # d_min is counted over the PA moves the environment's letters enable (the search's
     # default): over all of 2^AP, one letter holding every proposition jumps straight to
     # acceptance in conjunctive tasks and gamma * d_min degenerates to a constant.
-    result = solve(planning.task, heuristic=heuristic, engine=engine, gamma=gamma, limits=limits)
+    engine = engine or DEFAULT_ENGINE
+    result = solve(planning.task, heuristic=chosen.heuristic, engine=engine, gamma=chosen.gamma, limits=limits)
     if result.limit == "interrupt":
         # The kernel finishes its chunk on Ctrl-C; the run still ends as an interrupt (exit 130).
         raise KeyboardInterrupt

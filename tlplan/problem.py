@@ -15,9 +15,11 @@ from __future__ import annotations
 
 import dataclasses
 import re
+from collections.abc import Mapping
 from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 from tlplan.errors import FormulaError, ProblemError, TlplanError
 from tlplan.schema import (
@@ -38,16 +40,14 @@ from tlplan.schema import (
     fail,
     format_path,
     load_yaml,
+    parse_yaml,
     show,
 )
+from tlplan.settings import ARC_WEIGHTS, DEFAULT_LAMBDA, DEFAULT_NETWORK_TYPE, ENV_KINDS, HEURISTICS, NETWORK_TYPES
 
-__all__ = ["Problem", "load_problem", "with_overrides", "PROP_PATTERN", "HEURISTICS", "NETWORK_TYPES"]
+__all__ = ["Problem", "load_problem", "parse_problem", "task_problem", "with_overrides", "PROP_PATTERN"]
 
 PROP_PATTERN = r"[a-z_][a-z0-9_]*"
-HEURISTICS = ("zero", "paper", "admissible")
-NETWORK_TYPES = ("drive", "drive_service", "walk", "bike", "all", "all_public")
-ENV_KINDS = ("grid", "osm", "graphml", "dimacs")
-OSM_WEIGHTS = ("length", "travel_time")
 #: Maps whose points snap to nodes by great-circle distance, so ``max_snap_m`` applies.
 _SNAPPING_KINDS = ("osm", "graphml")
 
@@ -128,8 +128,8 @@ KIND_SCHEMAS = {
         optional={
             "file": FILE,
             "place": Str(what="a place name"),
-            "network_type": (Enum(*NETWORK_TYPES), "drive"),
-            "weight": (Enum(*OSM_WEIGHTS), "length"),
+            "network_type": (Enum(*NETWORK_TYPES), DEFAULT_NETWORK_TYPE),
+            "weight": (Enum(*ARC_WEIGHTS), ARC_WEIGHTS[0]),
             "speeds": DictOf(Str(what="a highway type"), SPEED, what="a mapping of highway types to km/h"),
             "fallback_speed": SPEED,
         },
@@ -236,16 +236,23 @@ RELAXATIONS = Nullable(
         what="a list of rules or {wfse: {...}}",
     )
 )
+#: The keys of a problem besides its environment (what :func:`task_problem` validates).
+TASK_KEYS = {
+    "name": Str(what="a name"),
+    "relaxations": (RELAXATIONS, None),
+    "lambda": (Number(min=0), DEFAULT_LAMBDA),
+    "gamma": (Nullable(Number(min=0)), None),
+    "heuristic": (Nullable(Enum(*HEURISTICS)), None),
+}
 TOP = Map(
     required={"environment": ENVIRONMENT, "formula": FORMULA},
-    optional={
-        "name": Str(what="a name"),
-        "relaxations": (RELAXATIONS, None),
-        "lambda": (Number(min=0), 1.0),
-        "gamma": (Nullable(Number(min=0)), None),
-        "heuristic": (Nullable(Enum(*HEURISTICS)), None),
-    },
+    optional=TASK_KEYS,
     what="a mapping with keys environment, formula, ...",
+)
+TASK = Map(
+    required={"formula": Str(what="a formula string")},
+    optional=TASK_KEYS,
+    what="a task mapping with keys formula, relaxations, ...",
 )
 
 # ---------------------------------------------------------------------------
@@ -296,7 +303,7 @@ class Problem:
     formula: str | None
     hoa_path: Path | None
     relaxations: list | dict | None
-    lam: float = 1.0
+    lam: float = DEFAULT_LAMBDA
     gamma: float | None = None
     heuristic: str | None = None
     warnings: list = field(default_factory=list)
@@ -306,8 +313,8 @@ class Problem:
 
     @property
     def env_kind(self) -> str:
-        """``"grid"``, ``"osm"``, ``"graphml"`` or ``"dimacs"``."""
-        return next(k for k in ENV_KINDS if k in self.environment)
+        """``"grid"``, ``"osm"``, ``"graphml"`` or ``"dimacs"``; ``"graph"`` for a :func:`task_problem`."""
+        return next((k for k in ENV_KINDS if k in self.environment), "graph")
 
     def line_of(self, path) -> int:
         """The line of ``path`` (or of its deepest prefix written in the file)."""
@@ -365,11 +372,93 @@ def load_problem(path: str | Path) -> Problem:
         For every mistake in the file, with ``file:LINE: key.path: reason``.
     """
     path = Path(path)
-    doc = load_yaml(path, str(path))
+    return _validated(load_yaml(path, str(path)), path, path.parent.resolve(), path.stem)
+
+
+def parse_problem(source: str | Mapping[str, Any], base_dir: str | Path = ".") -> Problem:
+    """Validate a problem given as YAML text or as a mapping (what a problem file holds).
+
+    Relative file names resolve against ``base_dir``.  Errors read as those of
+    :func:`load_problem`: ``<string>:LINE: key.path: reason`` for YAML text,
+    ``key.path: reason`` for a mapping (which has no lines).
+
+    >>> problem = parse_problem({"environment": {"grid": {"size": [3, 3]}, "start": [0, 0],
+    ...                                          "labels": {"a": [[2, 2]]}}, "formula": "F a"})
+    >>> problem.name, problem.env_kind, problem.lam
+    ('problem', 'grid', 1.0)
+    >>> parse_problem({"environment": {"grid": {"size": [3, 3]}, "start": [5, 0]}, "formula": "F a"})
+    Traceback (most recent call last):
+    ...
+    tlplan.errors.ProblemError: environment.start: cell [5, 0] is outside the 3x3 grid
+    """
+    if isinstance(source, str):
+        doc, path = parse_yaml(source, "<string>"), Path("<string>")
+    elif isinstance(source, Mapping):
+        doc, path = LocatedYAML(_plain(source), ""), Path("<mapping>")
+    else:
+        raise TypeError(f"expected YAML text or a mapping, got {type(source).__name__}")
+    return _validated(doc, path, Path(base_dir).resolve(), "problem")
+
+
+def task_problem(
+    formula: str,
+    *,
+    relaxations: Any = None,
+    lam: float | None = None,
+    gamma: float | None = None,
+    heuristic: str | None = None,
+    name: str = "graph",
+    labels: Mapping[str, list] | None = None,
+    warn_unused: bool = True,
+) -> Problem:
+    """A problem without an environment file (the environment is built elsewhere,
+    e.g. from a networkx graph): the task's keys validated as in a problem file.
+
+    ``labels`` (proposition -> nodes) only feeds :attr:`Problem.warnings`
+    (``warn_unused`` False: no warning for labels the task does not use).
+    """
+    mapping = {"name": name, "formula": formula, "relaxations": relaxations, "gamma": gamma, "heuristic": heuristic}
+    if lam is not None:
+        mapping["lambda"] = lam
+    doc = LocatedYAML(_plain(mapping), "")
     try:
-        return _build(doc, path)
+        top = TASK(doc.data, (), doc)
+        problem = Problem(
+            path=Path(f"<{name}>"),
+            base_dir=Path.cwd(),
+            name=top["name"],
+            environment={"labels": dict(labels or {})},
+            formula=top["formula"],
+            hoa_path=None,
+            relaxations=top["relaxations"],
+            lam=float(top["lambda"]),
+            gamma=None if top["gamma"] is None else float(top["gamma"]),
+            heuristic=top["heuristic"],
+            formula_atoms=_formula_atoms(top["formula"]),
+            source=doc,
+        )
     except ProblemError as err:
         raise doc.locate(err) from None
+    problem.warnings = _warnings(problem, doc, labels_at=("labels",), warn_unused=warn_unused)
+    return problem
+
+
+def _validated(doc: LocatedYAML, path: Path, base_dir: Path, default_name: str) -> Problem:
+    try:
+        return _build(doc, path, base_dir, default_name)
+    except ProblemError as err:
+        raise doc.locate(err) from None
+
+
+def _plain(value: Any) -> Any:
+    """A mapping given in Python as YAML would give it: lists for tuples, str for paths."""
+    if isinstance(value, Mapping):
+        return {k: _plain(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_plain(v) for v in value]
+    if isinstance(value, Path):
+        return str(value)
+    return value
 
 
 def with_overrides(
@@ -396,11 +485,10 @@ def with_overrides(
 # the work
 
 
-def _build(doc: LocatedYAML, path: Path) -> Problem:
+def _build(doc: LocatedYAML, path: Path, base_dir: Path, default_name: str) -> Problem:
     if doc.data is None:
         fail("empty problem file (expected a mapping with keys environment, formula, ...)", (), line=1)
     top = TOP(doc.data, (), doc)
-    base_dir = path.parent.resolve()
     env = top["environment"]
     kind = next(k for k in ENV_KINDS if k in env)
     if kind == "grid":
@@ -420,7 +508,7 @@ def _build(doc: LocatedYAML, path: Path) -> Problem:
     problem = Problem(
         path=path,
         base_dir=base_dir,
-        name=top.get("name") or path.stem,
+        name=top.get("name") or default_name,
         environment=env,
         formula=formula,
         hoa_path=hoa_path,
@@ -518,12 +606,18 @@ def _hoa_atoms(path: Path) -> tuple[str, ...] | None:
     return tuple(sorted(set(re.findall(r"\"((?:[^\"\\]|\\.)*)\"", m.group(1))))) if m else None
 
 
-def _warnings(problem: Problem, doc: LocatedYAML) -> list[str]:
-    """Propositions that occur in one place only (they can have no effect)."""
+def _warnings(
+    problem: Problem, doc: LocatedYAML, labels_at: tuple = ("environment", "labels"), warn_unused: bool = True
+) -> list[str]:
+    """Propositions that occur in one place only (they can have no effect).
+
+    ``labels_at`` is where the labels are written; ``warn_unused`` False keeps
+    quiet about labels no formula or rule uses (labels read from node attributes).
+    """
     env = problem.environment
     labelled: dict[str, tuple] = {}
     for prop in env["labels"]:
-        labelled[prop] = ("environment", "labels", prop)
+        labelled[prop] = labels_at + (prop,)
     for prop in (env.get("random_labels") or {}).get("counts", {}):
         labelled.setdefault(prop, ("environment", "random_labels", "counts", prop))
     edits = []  # (from, to, key path)
@@ -545,9 +639,9 @@ def _warnings(problem: Problem, doc: LocatedYAML) -> list[str]:
 
     for prop, cells in env["labels"].items():
         if not cells:
-            warn(("environment", "labels", prop), f"proposition {prop!r} has an empty list: it holds nowhere")
+            warn(labels_at + (prop,), f"proposition {prop!r} has an empty list: it holds nowhere")
     for prop, where in labelled.items():
-        if atoms is not None and prop not in atoms and prop not in robot_side:
+        if warn_unused and atoms is not None and prop not in atoms and prop not in robot_side:
             warn(where, f"proposition {prop!r} is not used by the formula or any relaxation")
     seen = {}
     for a, b, where in edits:

@@ -121,10 +121,12 @@ class LocatedYAML:
         return self.lines.get(path, 1)
 
     def message(self, reason: str, path=(), line: int | None = None) -> str:
-        """``file:LINE: key.path: reason``."""
+        """``file:LINE: key.path: reason`` (``key.path: reason`` without a file)."""
+        where = format_path(path)
+        if not self.file:  # a mapping given in Python: no file, no lines
+            return f"{where}: {reason}" if where else reason
         if line is None:
             line = self.line_of(path)
-        where = format_path(path)
         return f"{self.file}:{line}: {where}: {reason}" if where else f"{self.file}:{line}: {reason}"
 
     def locate(self, err: ProblemError) -> ProblemError:

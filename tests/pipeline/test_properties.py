@@ -13,11 +13,11 @@ import yaml
 from hypothesis import HealthCheck, event, given, settings
 from hypothesis import strategies as st
 
+from tlplan.plan import Plan
 from tlplan.planner import build, run_search
 from tlplan.problem import load_problem
-from tlplan.report.solution import solution_document
 from tlplan.search import auto
-from tlplan.verify import verify_plan
+from tlplan.verification import verify_plan
 
 FORMULAS = [
     "F a & F b",
@@ -79,7 +79,7 @@ def planned(tmp_path, spec):
 
 def solved(planning, engine, heuristic):
     result = run_search(planning, heuristic, engine, None)
-    return result, solution_document(planning, result, heuristic, engine, result.extra.get("gamma"))
+    return result, Plan.from_search(planning, result, engine).to_dict()
 
 
 @settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])

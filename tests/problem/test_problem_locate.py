@@ -77,7 +77,7 @@ def test_with_overrides(files, base):
     assert with_overrides(p).gamma == 15.0
     with pytest.raises(ProblemError, match=r"^lambda: expected a number >= 0, got -1$"):
         with_overrides(p, lam=-1)
-    with pytest.raises(ProblemError, match=r"^heuristic: expected one of 'zero', 'paper', 'admissible', got 'x'$"):
+    with pytest.raises(ProblemError, match=r"^heuristic: expected one of 'admissible', 'zero', 'paper', got 'x'$"):
         with_overrides(p, heuristic="x")
     # the located error still works on the copy
     assert str(q.locate(ProblemError("x", path=("gamma",)))) == "problem.yaml:11: gamma: x"

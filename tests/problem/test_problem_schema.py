@@ -121,7 +121,7 @@ def test_two_environment_kinds(files, tmp_path):
         (
             "gamma: 15",
             "heuristic: admisible",
-            "problem.yaml:11: heuristic: expected one of 'zero', 'paper', 'admissible', got 'admisible' "
+            "problem.yaml:11: heuristic: expected one of 'admissible', 'zero', 'paper', got 'admisible' "
             "(did you mean 'admissible'?)",
         ),
         ("name: supermarket", "name: [a]", "problem.yaml:1: name: expected a name, got ['a']"),

@@ -80,8 +80,6 @@ def osm_planning(tmp_path):
 
 def solved(planning, heuristic: str = "zero") -> dict:
     """The ``tlplan solve`` document of a built problem."""
-    from tlplan.planner import run_search
-    from tlplan.report.solution import solution_document
+    from tlplan.api import search
 
-    result = run_search(planning, heuristic, "kernel", None)
-    return solution_document(planning, result, heuristic, "kernel", None)
+    return search(planning, heuristic=heuristic, engine="kernel").to_dict()

@@ -23,7 +23,7 @@ from tlplan.report.plot import (
     plot_sweep,
     visits,
 )
-from tlplan.report.sweep import sweep_gamma
+from tlplan.studies import sweep_gamma
 
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
 

@@ -1,4 +1,4 @@
-"""Value lists, sweep and study rows, CSV."""
+"""Value lists, sweep and study rows (tlplan.studies), CSV (tlplan.report.sweep)."""
 
 from __future__ import annotations
 
@@ -6,16 +6,8 @@ import pytest
 from report_problems import GRID_PROBLEM, planning_of
 
 from tlplan.errors import TlplanError
-from tlplan.report.sweep import (
-    ROW_KEYS,
-    parse_gammas,
-    parse_values,
-    relative_error,
-    rows_csv,
-    study,
-    sweep_gamma,
-    vary_problem,
-)
+from tlplan.report.sweep import rows_csv
+from tlplan.studies import ROW_KEYS, parse_gammas, parse_values, relative_error, study, sweep_gamma, vary_problem
 
 
 @pytest.mark.parametrize(

@@ -27,15 +27,9 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from tlplan.errors import ProblemError, TlplanError
-from tlplan.problem import HEURISTICS, load_problem
+from tlplan.problem import load_problem
 from tlplan.schema import Enum, Int, ListOf, Map, Number, OneOrList, Str, Validator, fail, load_yaml
-from tlplan.search import ENGINES as SEARCH_ENGINES
-from tlplan.search.heuristics.paper import DEFAULT_GAMMA
-
-#: The engine of a cell when the campaign names none (``tlplan solve``'s default).
-DEFAULT_ENGINE = "auto"
-DEFAULT_HEURISTIC = "admissible"
-ENGINES = tuple(SEARCH_ENGINES)
+from tlplan.settings import DEFAULT_ENGINE, DEFAULT_HEURISTIC, ENGINES, HEURISTICS, resolve_search
 
 
 class CampaignError(ProblemError):
@@ -105,7 +99,7 @@ class Values(Validator):
         return isinstance(x, str) or self.numbers.accepts(x)
 
     def __call__(self, x, path, doc):
-        from tlplan.report.sweep import parse_values
+        from tlplan.studies import parse_values
 
         if isinstance(x, str):
             try:
@@ -245,14 +239,13 @@ class _Resolver:
     def _cell(self, file: Path, heuristic: str | None, engine: str | None, values: dict) -> Cell:
         problem = self._problem(file)
         loaded = not isinstance(problem, str)
-        heuristic = self._heuristic(problem, heuristic)
         gamma, lam = values.get("gamma"), values.get("lambda")
-        if heuristic != "paper":
-            gamma = None
-        elif gamma is None and loaded:
-            gamma = problem.gamma if problem.gamma is not None else DEFAULT_GAMMA
-        if lam is None and loaded:
-            lam = problem.lam
+        if loaded:
+            chosen = resolve_search(problem, heuristic=heuristic, gamma=gamma, lam=lam)
+            heuristic, gamma, lam = chosen.heuristic, chosen.gamma, chosen.lam
+        else:  # the cell records the file's error; its values stay as the campaign gave them
+            heuristic = self._heuristic(problem, heuristic)
+            gamma = gamma if heuristic == "paper" else None
         return Cell(
             problem=self._shown(file),
             path=str(file),

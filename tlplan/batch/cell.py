@@ -53,15 +53,13 @@ def run_cell(cell: Cell, cache_dir: str | None = None) -> dict:
 
 
 def _search(cell: Cell, cache_dir: str | None) -> dict:
-    from tlplan.planner import run_search
-    from tlplan.report.solution import solution_document
-    from tlplan.search import Limits
+    from tlplan.api import search
+    from tlplan.search.limits import Limits
 
     planning, load_s = _planning(cell, cache_dir)
     _warm_up(planning, cell.engine)
     limits = Limits(time_s=cell.time_limit, max_expanded=cell.max_expanded, memory_mb=cell.memory_limit)
-    result = run_search(planning, cell.heuristic, cell.engine, cell.gamma, limits)
-    doc = solution_document(planning, result, cell.heuristic, cell.engine, result.extra.get("gamma"))
+    doc = search(planning, heuristic=cell.heuristic, engine=cell.engine, gamma=cell.gamma, limits=limits).to_dict()
     cost, stats = doc["cost"] or {}, doc["stats"]
     return {
         "lambda": planning.task.lam,
@@ -92,7 +90,7 @@ def _planning(cell: Cell, cache_dir: str | None):
         t0 = time.perf_counter()
         problem = load_problem(cell.path)
         if cell.seed is not None or cell.side is not None:
-            from tlplan.report.sweep import vary_problem
+            from tlplan.studies import vary_problem
 
             problem = vary_problem(problem, seed=cell.seed, side=cell.side)
         planning = build(problem, Path(cache_dir) if cache_dir else None)
@@ -126,11 +124,9 @@ def _warm_up(planning, engine: str) -> None:
     runtime is not the JIT's (as ``sweep-gamma`` does before its first row)."""
     if engine in _warm_engines:
         return
-    from tlplan.planner import run_search
-    from tlplan.search import Limits
+    from tlplan.studies import warm_up
 
-    for heuristic, gamma in (("zero", None), ("paper", 1.0)):
-        run_search(planning, heuristic, engine, gamma, Limits(max_expanded=1))
+    warm_up(planning, engine)
     _warm_engines.add(engine)
 
 

@@ -45,7 +45,7 @@ def sweep_rows(cells: list[Cell], rows_of: RowsOf, progress: Progress | None = N
     A group whose h0 search is infeasible gives its h0 row alone (every heuristic would
     agree).  A cell that fails raises its message as a :class:`TlplanError`.
     """
-    from tlplan.report.sweep import relative_error
+    from tlplan.studies import relative_error
 
     progress = progress or (lambda _msg: None)
     results: dict[int, dict] = {}

@@ -25,10 +25,10 @@ from tlplan.env.labels import (
 from tlplan.env.spec import require_mapping
 from tlplan.env.ts import TransitionSystem
 from tlplan.errors import ProblemError
+from tlplan.settings import ENV_KINDS as KINDS
 
 __all__ = ["LabelWarning", "SnapWarning", "TransitionSystem", "load_environment"]
 
-KINDS = ("grid", "osm", "graphml", "dimacs")
 _PATH = ("environment",)
 
 

@@ -50,15 +50,20 @@ def read_graphml(file: Path, weight: str = "length") -> TransitionSystem:
         osmnx files ``[lat, lon]``), zeros when absent.  Parallel edges keep
         the shortest; an undirected graph gets both directions.
     """
-    return ts_from_networkx(_read(file), weight, source=file)
+    graph = _read(file)
+    return ts_from_networkx(graph, weight, source=file, keys=_keys(list(graph.nodes)))
 
 
-def ts_from_networkx(graph: nx.Graph, weight: str, source: Path | str) -> TransitionSystem:
+def ts_from_networkx(
+    graph: nx.Graph, weight: str | None, source: Path | str, keys: list | None = None
+) -> TransitionSystem:
     """Convert a networkx graph (e.g. one osmnx built) into a transition system.
 
     Edges keep what osmnx gives them: their ``geometry`` (a shapely LineString,
     or its WKT text in GraphML) as street geometry, ``length`` (metres) and
-    ``travel_time`` (seconds) when every edge has them.
+    ``travel_time`` (seconds) when every edge has them.  ``weight`` None gives
+    every edge length 1; ``keys`` are the node keys (default: the graph's node
+    ids as they are).
     """
     nodes = list(graph.nodes)
     index = {node: i for i, node in enumerate(nodes)}
@@ -66,7 +71,9 @@ def ts_from_networkx(graph: nx.Graph, weight: str, source: Path | str) -> Transi
     edges = list(graph.edges(data=True))
     tails = np.array([index[u] for u, _, _ in edges], dtype=np.int64)
     heads = np.array([index[v] for _, v, _ in edges], dtype=np.int64)
-    lengths = np.array([_edge_length(data, weight, u, v, source) for u, v, data in edges], dtype=np.float64)
+    lengths = np.array(
+        [1.0 if weight is None else _edge_length(data, weight, u, v, source) for u, v, data in edges], dtype=np.float64
+    )
     streets = _street_fields(edges, pos[tails], pos[heads])
     if not graph.is_directed():
         tails, heads, lengths = np.concatenate([tails, heads]), np.concatenate([heads, tails]), np.tile(lengths, 2)
@@ -75,7 +82,14 @@ def ts_from_networkx(graph: nx.Graph, weight: str, source: Path | str) -> Transi
     crs = str(graph.graph.get("crs", "unknown"))
     meta = {"source": str(source), "crs": "EPSG:4326" if crs.lower() in _LATLON_CRS else crs, "weight": weight}
     return TransitionSystem(
-        indptr, indices, weights, keys=_keys(nodes), pos=pos, kind="graphml", meta=meta, **select_arcs(streets, arcs)
+        indptr,
+        indices,
+        weights,
+        keys=nodes if keys is None else keys,
+        pos=pos,
+        kind="graphml",
+        meta=meta,
+        **select_arcs(streets, arcs),
     )
 
 

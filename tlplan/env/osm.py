@@ -37,10 +37,8 @@ from tlplan.env.speeds import chain_travel_times
 from tlplan.env.tags import TagQuery, matches, query_keys
 from tlplan.env.ts import TransitionSystem, csr_from_arcs, select_arcs
 from tlplan.errors import EnvironmentLoadError, ProblemError
+from tlplan.settings import ARC_WEIGHTS, NETWORK_TYPES
 
-NETWORK_TYPES = ("drive", "drive_service", "walk", "bike", "all", "all_public")
-#: What arc weights can be: metres, or seconds at free-flow speed.
-WEIGHTS = ("length", "travel_time")
 #: Seconds before an unanswered OpenStreetMap request counts as offline.
 REQUEST_TIMEOUT = 10
 # osmnx's values of the oneway tag (see osmnx.graph._add_paths).
@@ -58,8 +56,8 @@ def load_osm(spec: dict, base_dir: Path, cache: GraphCache, path: tuple = ("envi
             path=path + ("network_type",),
         )
     weight = spec.get("weight", "length")
-    if weight not in WEIGHTS:
-        raise ProblemError(f"weight must be one of {', '.join(WEIGHTS)}, got {weight!r}", path=path + ("weight",))
+    if weight not in ARC_WEIGHTS:
+        raise ProblemError(f"weight must be one of {', '.join(ARC_WEIGHTS)}, got {weight!r}", path=path + ("weight",))
     speeds, fallback_speed = _speeds(spec, path)
     if ("file" in spec) == ("place" in spec):
         raise ProblemError("give exactly one of file: (a local extract) or place: (downloaded)", path=path)

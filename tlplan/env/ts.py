@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from collections.abc import Hashable, Sequence
 from dataclasses import dataclass, field
 
@@ -144,6 +145,15 @@ class TransitionSystem:
                 points.extend(self.geometry_points[self.geometry_indptr[e] : self.geometry_indptr[e + 1]])
             points.append(self.pos[j])
         return np.array(points, dtype=np.float64).reshape(-1, 2)
+
+    def arc_length(self, x: int, y: int) -> float:
+        """Length of the arc ``x -> y`` (0 for waiting, ``x == y``); ``inf`` if there is none."""
+        if x == y:
+            return 0.0
+        try:
+            return float(self.weights[self.arc_index(x, y)])
+        except KeyError:
+            return math.inf
 
     def label_of(self, i: int) -> frozenset[str]:
         """The set of propositions that hold at node ``i``."""

@@ -14,8 +14,9 @@ from pathlib import Path
 
 from tlplan.env.ts import TransitionSystem
 from tlplan.errors import SolutionError, TlplanError
+from tlplan.plan import json_key
 from tlplan.report.output import write_atomic
-from tlplan.report.solution import dumps, json_key
+from tlplan.report.solution import dumps
 
 #: The attribution the ODbL asks for wherever OpenStreetMap data is shown.
 OSM_ATTRIBUTION = "© OpenStreetMap contributors (ODbL)"

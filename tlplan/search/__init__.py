@@ -17,6 +17,7 @@ from tlplan.search import auto, explicit, python_astar, reference
 from tlplan.search.heuristics import HeuristicTable, admissible, paper, zero
 from tlplan.search.limits import Limits, LimitWatch
 from tlplan.search.task import ProductTask, SearchResult, Step
+from tlplan.settings import DEFAULT_ENGINE, DEFAULT_HEURISTIC
 
 
 def _kernel(task: ProductTask, h: HeuristicTable, watch: LimitWatch) -> SearchResult:
@@ -25,7 +26,7 @@ def _kernel(task: ProductTask, h: HeuristicTable, watch: LimitWatch) -> SearchRe
     return kernel.search(task, h, watch)
 
 
-#: Engine name -> ``search(task, heuristic_table, watch) -> SearchResult``.
+#: Engine name (:data:`tlplan.settings.ENGINES`) -> ``search(task, heuristic_table, watch) -> SearchResult``.
 ENGINES: dict[str, Callable[[ProductTask, HeuristicTable, LimitWatch], SearchResult]] = {
     "auto": auto.search,
     "kernel": _kernel,
@@ -33,7 +34,7 @@ ENGINES: dict[str, Callable[[ProductTask, HeuristicTable, LimitWatch], SearchRes
     "reference": reference.search,
     "explicit": explicit.search,
 }
-#: Heuristic name -> builder ``(task) -> HeuristicTable`` (``paper`` also takes gamma and d_min).
+#: Heuristic name (:data:`tlplan.settings.HEURISTICS`) -> builder ``(task) -> HeuristicTable`` (``paper`` also takes gamma and d_min).
 HEURISTICS: dict[str, Callable[..., HeuristicTable]] = {
     "admissible": admissible.build,
     "zero": zero.build,
@@ -45,8 +46,8 @@ __all__ = ["ENGINES", "HEURISTICS", "HeuristicTable", "Limits", "ProductTask", "
 
 def solve(
     task: ProductTask,
-    heuristic: str | HeuristicTable = "admissible",
-    engine: str = "auto",
+    heuristic: str | HeuristicTable = DEFAULT_HEURISTIC,
+    engine: str = DEFAULT_ENGINE,
     gamma: float | None = None,
     d_min: np.ndarray | None = None,
     limits: Limits | None = None,
@@ -63,7 +64,7 @@ def solve(
         A name in :data:`ENGINES`.
     gamma, d_min
         For the ``paper`` heuristic only (ignored otherwise): the scale
-        (default :data:`tlplan.search.heuristics.paper.DEFAULT_GAMMA`) and the
+        (default :data:`tlplan.settings.DEFAULT_GAMMA`) and the
         PA's distances to acceptance.
     limits : Limits, optional
         Time (heuristic precomputation included, compiling not), expansions, memory.

@@ -15,9 +15,9 @@ from tlplan.logic.graphs import backward_distances
 from tlplan.relax.tables import LetterTables
 from tlplan.search.heuristics.table import HeuristicTable
 from tlplan.search.task import ProductTask
+from tlplan.settings import DEFAULT_GAMMA
 
-#: The paper tuned gamma per instance (15 on 20x20 grids, 4 on 50x50); 10 sits between.
-DEFAULT_GAMMA = 10.0
+__all__ = ["DEFAULT_GAMMA", "build", "d_min_from_tables"]
 
 
 def build(task: ProductTask, gamma: float | None = None, d_min: np.ndarray | None = None) -> HeuristicTable:

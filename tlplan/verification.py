@@ -66,11 +66,9 @@ def _node_index(ts: TransitionSystem, entry, k: int) -> int:
 
 
 def _travel(ts: TransitionSystem, nodes: list[int]) -> float:
-    from tlplan.report.solution import arc_length
-
     travel = 0.0
     for k in range(1, len(nodes)):
-        length = arc_length(ts, nodes[k - 1], nodes[k])
+        length = ts.arc_length(nodes[k - 1], nodes[k])
         if math.isinf(length):
             raise Violation(f"trajectory[{k}]: no arc from {ts.keys[nodes[k - 1]]} to {ts.keys[nodes[k]]}")
         travel += length
