@@ -6,7 +6,7 @@ a plan survives a round trip through a file:
 
 >>> doc = {"problem": "p", "status": "infeasible", "heuristic": "zero", "engine": "kernel",
 ...        "gamma": None, "lambda": 1.0, "cost": None, "trajectory": [], "relaxations": [],
-...        "spec_word": [], "robot_word": [], "stats": {"expanded": 3}}
+...        "visits": [], "spec_word": [], "robot_word": [], "stats": {"expanded": 3}}
 >>> plan = Plan.from_dict(doc)
 >>> plan.found, plan.to_dict() == doc
 (False, True)
