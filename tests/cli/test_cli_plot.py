@@ -71,3 +71,19 @@ def test_solve_geojson_refuses_a_grid_before_searching(tlplan, tmp_path: Path):
     run = tlplan("solve", PROBLEMS / "grid20.yaml", "--geojson", tmp_path / "x.geojson")
     assert run.code == 2 and run.stdout == ""
     assert "no geographic coordinates" in run.stderr
+
+
+@pytest.mark.skipif(not OSM_FILE.exists(), reason="no OSM extract in ../shared")
+def test_solve_fastest_route_reports_length_and_time_and_verifies(tlplan, tmp_path):
+    fastest = OSM_PROBLEM.replace(f"{OSM_FILE}}}", f"{OSM_FILE}, weight: travel_time, fallback_speed: 40}}")
+    problem, plan = write(tmp_path / "fast.yaml", fastest), tmp_path / "plan.json"
+    run = tlplan("solve", problem, "-q", "-o", plan)
+    assert run.code == 0, run.stderr
+    doc = json.loads(plan.read_text())
+    assert doc["route"]["weight"] == "travel_time"
+    assert doc["route"]["travel_time_s"] == pytest.approx(doc["cost"]["travel"], abs=1e-3)
+    assert doc["route"]["length_m"] / doc["route"]["travel_time_s"] == pytest.approx(40 / 3.6, rel=1e-4)  # no maxspeed
+    assert tlplan("verify", problem, plan, "-q").code == 0
+    no_speeds = write(tmp_path / "nospeed.yaml", fastest.replace(", fallback_speed: 40", ""))
+    refused = tlplan("solve", no_speeds, "-q")
+    assert refused.code == 2 and "give speeds:" in refused.stderr

@@ -200,6 +200,24 @@ def test_place_graph_keeps_its_strong_core(tmp_path, monkeypatch):
     assert ts.pos[0].tolist() == [47.0, 9.5]
 
 
+def test_place_graph_keeps_osmnx_geometry_and_travel_times(tmp_path, monkeypatch):
+    from shapely import LineString
+
+    graph = nx.MultiDiGraph(crs="epsg:4326")
+    for node, (lat, lon) in {1: (47.0, 9.5), 2: (47.001, 9.5)}.items():
+        graph.add_node(node, y=lat, x=lon)
+    bend = LineString([(9.5, 47.0), (9.5005, 47.0005), (9.5, 47.001)])
+    street = {"length": 150.0, "highway": "residential", "maxspeed": "30"}
+    graph.add_edge(1, 2, geometry=bend, **street)
+    graph.add_edge(2, 1, geometry=LineString(bend.coords[::-1]), **street)
+    monkeypatch.setattr(osmnx, "graph_from_place", lambda place, **kw: graph)
+    spec = {"osm": {"place": "Somewhere", "weight": "travel_time"}, "start": 1}
+    ts = load_environment(spec, tmp_path, tmp_path)
+    assert ts.arc_time_s.tolist() == [pytest.approx(150 / (30 / 3.6))] * 2 and np.array_equal(ts.weights, ts.arc_time_s)
+    assert ts.path_points([0, 1]).tolist() == [[47.0, 9.5], [47.0005, 9.5005], [47.001, 9.5]]
+    assert ts.path_points([1, 0]).tolist() == [[47.001, 9.5], [47.0005, 9.5005], [47.0, 9.5]]
+
+
 def test_unknown_place(tmp_path, monkeypatch):
     def nowhere(place, **kwargs):
         raise osmnx._errors.InsufficientResponseError("Nominatim could not geocode query")
