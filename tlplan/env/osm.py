@@ -13,10 +13,11 @@ way osmnx builds it, without its per-edge Python objects:
    largest *weakly* connected one; the planner wants every node reachable
    from every start);
 4. the topology is simplified with osmnx's endpoint rules: interior nodes of
-   chains disappear and chain lengths add up.
+   chains disappear and chain lengths add up; each arc keeps its chain's
+   coordinates (street geometry) and gets osmnx's free-flow travel time.
 
 osmnx itself is imported lazily (it takes over a second) and only for the
-network filter and for downloading places.
+network filter, the speeds (:mod:`tlplan.env.speeds`) and downloading places.
 """
 
 from __future__ import annotations
