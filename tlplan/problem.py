@@ -274,7 +274,7 @@ class Problem:
     environment : dict
         The validated ``environment:`` mapping, defaults filled in (``labels``
         ``{}``, grid ``connectivity`` 4 and ``obstacles`` ``[]``, osm
-        ``network_type`` ``"drive"``, graphml ``weight`` ``"length"``,
+        ``network_type`` ``"drive"`` and ``weight`` ``"length"``, graphml ``weight`` ``"length"``,
         random_labels ``seed`` 0 and ``exclude_start`` true); a label given as
         one entry becomes a one-item list.  File names are as written.
     formula : str or None
