@@ -43,6 +43,7 @@ test: $(TSTAMP) mona
 lint: $(TSTAMP)
 	$(BIN)/ruff check tlplan tests
 	$(BIN)/ruff format --check tlplan tests
+	$(BIN)/mypy
 
 bench: $(STAMP)
 	$(BIN)/tlplan bench --output docs/benchmarks.md
@@ -56,4 +57,4 @@ bench-startup: $(STAMP)
 	$(BIN)/tlplan bench --startup --output docs/benchmarks.md
 
 clean:
-	rm -rf $(VENV) .pytest_cache .hypothesis
+	rm -rf $(VENV) .pytest_cache .hypothesis .mypy_cache

@@ -93,20 +93,6 @@ WORKLOADS = (
     ),
 )
 
-#: The paper's Table I (Python 3.9, i9 desktop, NYC graph): runtime s, nodes searched, cost.
-PAPER_TABLE = {
-    "phi1": {"h0": (8.34, 689193, 43151.37), 27000: (3.83, 326860, 43151.37)},
-    "phi1-relax": {"h0": (147, 844181, 67546), 27000: (114, 649860, 67546)},
-    "phi2": {"h0": (28, 1643956, 28996), 500: (10.8, 669695, 28996), 800: (6.58, 460877, 33654)},
-    "phi2-relax": {"h0": (233.8, 1364344, 22746.3), 500: (68.3, 611298, 22766.5), 800: (44.98, 422999, 29973.8)},
-    "phi3": {"h0": (237.17, 13941839, 81844), 2000: (53.04, 3757966, 81850), 5000: (16.87, 1216287, 84446)},
-    "phi3-relax": {
-        "h0": (2957.40, 20333049, 78199),
-        2000: (520.96, 4493701, 94626.48),
-        5000: (269.6, 2507799, 94626.48),
-    },
-}
-
 
 @dataclass
 class Run:
@@ -209,7 +195,7 @@ def run_solve(
 
 def methods(gamma_best: float | None, gamma_fast: float | None, reference_gamma: float) -> list[tuple]:
     """(method label, heuristic, engine, gamma) of the runs of one workload besides h0."""
-    rows = [("admissible (default)", "admissible", "kernel", None)]
+    rows: list[tuple[str, str, str, float | None]] = [("admissible (default)", "admissible", "kernel", None)]
     for label, gamma in (("paper, best gamma", gamma_best), ("paper, faster gamma", gamma_fast)):
         if gamma is not None:
             rows.append((f"{label} = {gamma:g}", "paper", "kernel", gamma))
@@ -219,9 +205,11 @@ def methods(gamma_best: float | None, gamma_fast: float | None, reference_gamma:
 
 def choose_gammas(sweep: list[Run], optimal_cost: float) -> tuple[float | None, float | None]:
     """The paper's choice: the largest gamma still optimal, and the next (faster) one."""
-    optimal = [r.gamma for r in sweep if r.cost is not None and _same(r.cost, optimal_cost)]
+    optimal = [r.gamma for r in sweep if r.gamma is not None and r.cost is not None and _same(r.cost, optimal_cost)]
     best = max(optimal) if optimal else None
-    faster = [r.gamma for r in sweep if best is not None and r.gamma > best and r.cost is not None]
+    faster = [
+        r.gamma for r in sweep if best is not None and r.gamma is not None and r.gamma > best and r.cost is not None
+    ]
     return best, (min(faster) if faster else None)
 
 

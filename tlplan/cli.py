@@ -182,9 +182,9 @@ def solve(
 @user_errors
 def automaton(formula, rules, fmt, backend):
     """Print the DFA of FORMULA, or the relaxed specification automaton when rules are given."""
-    from tlplan.report.automaton import automaton_command_output
+    from tlplan.commands import automaton_command
 
-    click.echo(automaton_command_output(formula, list(rules), fmt, backend), nl=False)
+    click.echo(automaton_command(formula, list(rules), fmt, backend), nl=False)
 
 
 @main.command()

@@ -7,6 +7,7 @@ Each function returns the process exit status; user mistakes raise
 from __future__ import annotations
 
 import sys
+from collections.abc import Sequence
 from pathlib import Path
 
 from tlplan.settings import EXIT_INVALID, EXIT_OK, STATUS_EXIT
@@ -99,6 +100,28 @@ def verify_command(problem_file: Path, solution_file: Path, cache_dir, quiet: bo
     if not quiet:
         print(f"valid: {len(doc['trajectory'])} steps, cost {doc['cost']['total']:.10g}", file=sys.stderr)
     return EXIT_OK
+
+
+def automaton_command(formula_text: str, rules: Sequence[str], fmt: str, backend: str = "native") -> str:
+    """What ``tlplan automaton`` prints: the DFA of ``formula_text``, or with
+    ``rules`` (``"a->b:5"``, ``"a->~:12"``, ``"~->b:3"``) the relaxed product.
+
+    Raises
+    ------
+    FormulaSyntaxError, NotCoSafeError, RelaxationError, AutomatonError, TlplanError
+        For a bad formula, rule, format or backend.
+    """
+    from tlplan.logic.translate import translate
+    from tlplan.relax.product import relaxed_product
+    from tlplan.relax.wfse import WFSE, parse_rule
+    from tlplan.report.automaton import check_format, render
+
+    check_format(fmt)  # before the translation, which may take long
+    dfa = translate(formula_text, backend=backend)
+    if not rules:
+        return render(dfa, fmt)
+    wfse = WFSE.from_rules([parse_rule(r) for r in rules])
+    return render(relaxed_product(dfa, wfse), fmt)
 
 
 def read_solution(solution_file: Path) -> dict:

@@ -10,6 +10,8 @@ class TlplanError(Exception):
     """Base class of every error caused by the user's input (exit status 2)."""
 
     exit_code = EXIT_INPUT
+    #: Set once ``file:line: key:`` has been put in front of the message (see ``Problem.locate``).
+    located: bool = False
 
 
 class FormulaError(TlplanError):
@@ -55,6 +57,9 @@ class ProblemError(TlplanError):
     ``("environment", "labels", "bread_s", 0)``); ``tlplan.problem`` adds the
     file and line, giving ``problem.yaml:14: relaxations[1].cost: expected ...``.
     """
+
+    #: The line to report when the key path alone does not say it (e.g. a YAML syntax error).
+    line: int | None = None
 
     def __init__(self, message: str, path: tuple = ()):
         self.reason = message

@@ -45,6 +45,7 @@ def build_specification(problem: Problem) -> tuple[DFA, WFSE]:
         if problem.hoa_path is not None:
             dfa = dfa_from_hoa(Path(problem.hoa_path).read_text())
         else:
+            assert problem.formula is not None  # a problem has a formula or a HOA file
             dfa = translate(problem.formula)
     with problem.located(("relaxations",)):
         wfse = wfse_of(problem.relaxations)

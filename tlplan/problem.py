@@ -340,7 +340,7 @@ class Problem:
         new = type(err).__new__(type(err))
         new.__dict__.update(err.__dict__)
         new.args = (self.source.message(reason, path, getattr(err, "line", None)),)
-        if isinstance(err, ProblemError):
+        if isinstance(new, ProblemError):
             new.path = path
         new.located = True
         new.__cause__ = err
@@ -466,7 +466,7 @@ def with_overrides(
 ) -> Problem:
     """A copy of ``problem`` with command-line values replacing the file's
     (None keeps the file's value).  Raises :class:`ProblemError` for bad values."""
-    changes = {}
+    changes: dict[str, Any] = {}
     for name, value, check in (
         ("lambda", lam, Number(min=0)),
         ("gamma", gamma, Number(min=0)),
@@ -493,7 +493,7 @@ def _build(doc: LocatedYAML, path: Path, base_dir: Path, default_name: str) -> P
     kind = next(k for k in ENV_KINDS if k in env)
     if kind == "grid":
         _check_grid(env)
-    files = {}
+    files: dict[tuple, Path] = {}
     for key in ("file", "graph", "coordinates"):
         if isinstance(env[kind].get(key), str):
             where = ("environment", kind, key)
@@ -620,7 +620,7 @@ def _warnings(
         labelled[prop] = labels_at + (prop,)
     for prop in (env.get("random_labels") or {}).get("counts", {}):
         labelled.setdefault(prop, ("environment", "random_labels", "counts", prop))
-    edits = []  # (from, to, key path)
+    edits: list[tuple[str | None, str | None, tuple]] = []  # (from, to, key path)
     relax = problem.relaxations
     if isinstance(relax, list):
         edits = [(r["from"], r["to"], ("relaxations", i)) for i, r in enumerate(relax)]
@@ -643,7 +643,7 @@ def _warnings(
     for prop, where in labelled.items():
         if warn_unused and atoms is not None and prop not in atoms and prop not in robot_side:
             warn(where, f"proposition {prop!r} is not used by the formula or any relaxation")
-    seen = {}
+    seen: dict[tuple, tuple] = {}
     for a, b, where in edits:
         if a is not None and atoms is not None and a not in atoms:
             warn(where + ("from",), f"proposition {a!r} does not occur in the formula (the rule never applies)")

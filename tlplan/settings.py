@@ -85,12 +85,13 @@ def resolve_search(
     if heuristic not in HEURISTICS:
         raise ValueError(f"unknown heuristic {heuristic!r}; choose one of {', '.join(HEURISTICS)}")
     if heuristic == "paper":
-        gamma = _first(gamma, problem.gamma if problem else None, DEFAULT_GAMMA)
+        gamma = _first(gamma, problem.gamma if problem else None, default=DEFAULT_GAMMA)
     else:
         gamma = None
-    lam = _first(lam, problem.lam if problem else None, DEFAULT_LAMBDA)
-    return SearchSettings(heuristic, None if gamma is None else float(gamma), float(lam))
+    lam = _first(lam, problem.lam if problem else None, default=DEFAULT_LAMBDA)
+    return SearchSettings(heuristic, gamma, lam)
 
 
-def _first(*values: float | None) -> float | None:
-    return next((v for v in values if v is not None), None)
+def _first(*values: float | None, default: float) -> float:
+    """The first value given (not None), as a float; else ``default``."""
+    return float(next((v for v in values if v is not None), default))

@@ -53,7 +53,8 @@ def parse_values(text: str, option: str, integer: bool = False) -> list:
     for item in text.split(","):
         match = _RANGE.match(item)
         if match:
-            values += _expand_range(*(_number(p, option, integer) for p in match.groups()), item, option)
+            start, stop, step = (_number(p, option, integer) for p in match.groups())
+            values += _expand_range(start, stop, step, item, option)
         else:
             values.append(_number(item, option, integer))
     return values
@@ -76,7 +77,7 @@ def _number(text: str, option: str, integer: bool) -> float | int:
     return value
 
 
-def _expand_range(start, stop, step, item: str, option: str) -> list:
+def _expand_range(start: float, stop: float, step: float, item: str, option: str) -> list:
     if step <= 0:
         raise ValueListError(f"{option}: the step of {item.strip()!r} must be > 0")
     if stop < start:

@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 from collections.abc import Hashable, Sequence
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
@@ -239,7 +240,7 @@ def arc_fields(ts: TransitionSystem) -> dict[str, np.ndarray]:
     return {name: getattr(ts, name) for name in ARC_FIELDS if getattr(ts, name) is not None}
 
 
-def select_arcs(fields: dict[str, np.ndarray], arcs: np.ndarray) -> dict[str, np.ndarray]:
+def select_arcs(fields: dict[str, np.ndarray], arcs: np.ndarray) -> dict[str, Any]:
     """Per-arc fields (as :func:`arc_fields`) of the arcs ``arcs`` (indices, in their new order)."""
     out = {name: fields[name][arcs] for name in ("arc_length_m", "arc_time_s") if fields.get(name) is not None}
     if fields.get("geometry_indptr") is not None:

@@ -1,4 +1,5 @@
-"""Rendering automata for ``tlplan automaton FORMULA [--relax RULE ...] [--format ...]``.
+"""Rendering automata for ``tlplan automaton FORMULA [--relax RULE ...] [--format ...]``
+(the command translates the formula, :func:`tlplan.commands.automaton_command`).
 
 Formats: ``text`` (a readable listing), ``json``, ``dot`` (graphviz) and
 ``hoa`` (DFAs only: HOA has no standard way to carry the PA's weights, so a
@@ -13,39 +14,19 @@ transition also has ``"weight"``, ``"rule"`` (null for the pass-through) and
 from __future__ import annotations
 
 import json
-from collections.abc import Sequence
 
 from tlplan.errors import AutomatonError, TlplanError
 from tlplan.logic.dfa import DFA
 from tlplan.logic.hoa import dfa_to_hoa
-from tlplan.logic.translate import translate
-from tlplan.relax.product import RelaxedAutomaton, relaxed_product
-from tlplan.relax.wfse import WFSE, parse_rule
+from tlplan.relax.product import RelaxedAutomaton
 
 Automaton = DFA | RelaxedAutomaton
 FORMATS = ("text", "json", "dot", "hoa")
 
 
-def automaton_command_output(formula_text: str, rules: Sequence[str], fmt: str, backend: str = "native") -> str:
-    """What ``tlplan automaton`` prints: the DFA of ``formula_text``, or with
-    ``rules`` (``"a->b:5"``, ``"a->~:12"``, ``"~->b:3"``) the relaxed product.
-
-    Raises
-    ------
-    FormulaSyntaxError, NotCoSafeError, RelaxationError, AutomatonError, TlplanError
-        For a bad formula, rule, format or backend.
-    """
-    _check_format(fmt)
-    dfa = translate(formula_text, backend=backend)
-    if not rules:
-        return render(dfa, fmt)
-    wfse = WFSE.from_rules([parse_rule(r) for r in rules])
-    return render(relaxed_product(dfa, wfse), fmt)
-
-
 def render(automaton: Automaton, fmt: str) -> str:
     """``automaton`` (a DFA or a relaxed product) as ``text``, ``json``, ``dot`` or ``hoa``."""
-    _check_format(fmt)
+    check_format(fmt)
     if fmt == "hoa":
         if isinstance(automaton, RelaxedAutomaton):
             raise AutomatonError(
@@ -57,7 +38,8 @@ def render(automaton: Automaton, fmt: str) -> str:
     return {"text": _text, "json": _json, "dot": _dot}[fmt](view)
 
 
-def _check_format(fmt: str) -> None:
+def check_format(fmt: str) -> None:
+    """Raise :class:`TlplanError` unless ``fmt`` is one of :data:`FORMATS`."""
     if fmt not in FORMATS:
         raise TlplanError(f"unknown automaton format {fmt!r} (expected one of {', '.join(FORMATS)})")
 
@@ -84,7 +66,7 @@ class _View:
         guard = automaton.bdd.printer()  # each BDD node printed once
         if isinstance(automaton, DFA):
             labels = automaton.names or [""] * automaton.n_states
-            edges = [(s, d, guard(g)) for s, g, d in automaton.transitions]
+            edges: list[tuple] = [(s, d, guard(g)) for s, g, d in automaton.transitions]
             return cls("DFA", automaton.n_states, automaton.initial, automaton.accepting, labels, edges)
         names = automaton.dfa.names
         labels = [f"({z}, {s})" + (f" {names[s]}" if names else "") for z, s in automaton.states]

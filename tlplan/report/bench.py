@@ -5,6 +5,20 @@ from __future__ import annotations
 import datetime
 import math
 
+#: The paper's Table I (Python 3.9, i9 desktop, NYC graph): runtime s, nodes searched, cost.
+PAPER_TABLE: dict[str, dict[str | float, tuple[float, int, float]]] = {
+    "phi1": {"h0": (8.34, 689193, 43151.37), 27000: (3.83, 326860, 43151.37)},
+    "phi1-relax": {"h0": (147, 844181, 67546), 27000: (114, 649860, 67546)},
+    "phi2": {"h0": (28, 1643956, 28996), 500: (10.8, 669695, 28996), 800: (6.58, 460877, 33654)},
+    "phi2-relax": {"h0": (233.8, 1364344, 22746.3), 500: (68.3, 611298, 22766.5), 800: (44.98, 422999, 29973.8)},
+    "phi3": {"h0": (237.17, 13941839, 81844), 2000: (53.04, 3757966, 81850), 5000: (16.87, 1216287, 84446)},
+    "phi3-relax": {
+        "h0": (2957.40, 20333049, 78199),
+        2000: (520.96, 4493701, 94626.48),
+        5000: (269.6, 2507799, 94626.48),
+    },
+}
+
 
 def _fmt(value, spec: str = ".4g") -> str:
     if value is None or (isinstance(value, float) and math.isnan(value)):
@@ -13,8 +27,6 @@ def _fmt(value, spec: str = ".4g") -> str:
 
 
 def _paper_cell(run) -> str:
-    from tlplan.bench import PAPER_TABLE
-
     paper = PAPER_TABLE.get(run.workload, {})
     key = "h0" if run.heuristic == "zero" else run.gamma if run.heuristic == "paper" else None
     if run.graph != "synthetic" or key not in paper or run.engine == "reference":
@@ -41,7 +53,7 @@ def runs_table(runs) -> list[str]:
 
 
 def _by(runs, graph: str, heuristic: str, engine: str = "kernel") -> dict:
-    picked = {}
+    picked: dict = {}
     for r in runs:
         if r.graph == graph and r.heuristic == heuristic and r.engine == engine and not r.method.startswith("sweep"):
             picked.setdefault(r.workload, r)

@@ -101,7 +101,7 @@ def _read_csv(path: Path) -> list[dict]:
     if text and not text.endswith("\n"):
         text = text[: text.rfind("\n") + 1]  # a row cut short by a kill: that cell runs again
     reader = csv.DictReader(io.StringIO(text))
-    _check_columns(path, reader.fieldnames or list(COLUMNS))
+    _check_columns(path, list(reader.fieldnames or COLUMNS))
     return list(reader)
 
 
