@@ -48,7 +48,7 @@ lint: $(TSTAMP)
 bench: $(STAMP)
 	$(BIN)/tlplan bench --output docs/benchmarks.md
 
-# Campaigns: tlplan batch on 1 and 2 workers against tlplan solve processes (about 15 minutes).
+# Campaigns: tlplan batch in one process, on 1 and 2 workers, against tlplan solve processes (about 8 minutes).
 bench-batch: $(TSTAMP)
 	$(BIN)/tlplan bench --batch --output docs/batch-benchmarks.md
 
