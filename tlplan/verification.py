@@ -9,7 +9,6 @@ and arc weights.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 
 from tlplan.env.ts import TransitionSystem
 from tlplan.logic.dfa import DFA
@@ -20,14 +19,6 @@ REL_TOL = 1e-9
 
 class Violation(Exception):
     """The first thing found wrong with a plan."""
-
-
-@dataclass
-class Edit:
-    """One relaxation a plan claims, resolved against the problem's rules."""
-
-    step: int
-    rule_name: str
 
 
 def verify_plan(ts: TransitionSystem, dfa: DFA, wfse: WFSE, lam: float, doc: dict) -> None:

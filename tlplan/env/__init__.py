@@ -6,6 +6,7 @@ Every loader returns a :class:`~tlplan.env.ts.TransitionSystem`;
 
 from __future__ import annotations
 
+import dataclasses
 import importlib
 from collections.abc import Callable
 from pathlib import Path
@@ -68,13 +69,16 @@ def load_environment(spec: dict, base_dir: Path, cache_dir: Path | None = None) 
     ts = _loaders()[kind](options, Path(base_dir), cache, _PATH + (kind,))
     max_snap_m = spec.get("max_snap_m", MAX_SNAP_M)
     resolver = NodeResolver(ts, _feature_readers().get(kind), cache, max_snap_m)
-    ts.start = resolve_start(resolver, spec.get("start"), _PATH + ("start",))
+    # The loaded graph is never changed (a cache may hand the same one out again): the
+    # labelled transition system is a new one sharing its arrays.
+    start = resolve_start(resolver, spec.get("start"), _PATH + ("start",))
+    ts = dataclasses.replace(ts, start=start)
     labels = resolve_labels(resolver, spec.get("labels"), _PATH + ("labels",))
     if spec.get("random_labels") is not None:
         labels = random_labels(ts, spec["random_labels"], labels, _PATH + ("random_labels",))
-    ts.labels = labels
+    ts = dataclasses.replace(ts, labels=labels)
     if ts.meta.get("crs") == "EPSG:4326":
-        ts.snapping = snap_summary(resolver, ts, _PATH + ("labels",), _PATH + ("start",))
+        ts = dataclasses.replace(ts, snapping=snap_summary(resolver, ts, _PATH + ("labels",), _PATH + ("start",)))
     return ts
 
 

@@ -44,8 +44,6 @@ class BDD:
     """
 
     def __init__(self) -> None:
-        self.true = TRUE
-        self.false = FALSE
         self._level: list[int] = [_TERMINAL_LEVEL, _TERMINAL_LEVEL]
         self._low: list[int] = [FALSE, TRUE]
         self._high: list[int] = [FALSE, TRUE]
@@ -66,9 +64,6 @@ class BDD:
             if name not in self._index:
                 self._index[name] = len(self.names)
                 self.names.append(name)
-
-    def has_var(self, name: str) -> bool:
-        return name in self._index
 
     def var(self, name: str) -> int:
         """The function that is true exactly when ``name`` holds (declared if new)."""
@@ -424,7 +419,3 @@ class BDD:
 
     def _cofactors(self, u: int, level: int) -> tuple[int, int]:
         return (self._low[u], self._high[u]) if self._level[u] == level else (u, u)
-
-    def node_count(self) -> int:
-        """How many nodes the manager holds (terminals included)."""
-        return len(self._level)

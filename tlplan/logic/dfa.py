@@ -88,12 +88,6 @@ class DFA:
 
     # -- canonical forms ---------------------------------------------------
 
-    def trim(self) -> DFA:
-        """Keep the states reachable from the initial state that can reach
-        acceptance (the initial state always stays), numbered in BFS order."""
-        alive = self._coreachable() | {self.initial}
-        return self._renumbered({s: s for s in alive})
-
     def minimise(self) -> DFA:
         """The minimal trimmed DFA of the same language, numbered in BFS order.
 
