@@ -30,6 +30,42 @@ RELAX23 = [{"from": "bakery", "to": "mall", "cost": 5}, {"from": "coffee", "to":
 GAMMA_SWEEP = (10, 30, 100, 300, 1000, 3000, 10000, 30000)
 #: The paper's city graph size (Table I): nodes and arcs of the synthetic stand-in.
 CITY_NODES, CITY_ARCS = 378_040, 1_131_664
+#: The city tasks run on this extract (relative to the current folder: the project's root).
+CITY_OSM_FILE = Path("../shared/data/osm/liechtenstein.osm.pbf")
+#: Where the city tasks' propositions hold, as OSM tag queries, and where the robot starts (Vaduz).
+CITY_TAGS = {
+    "groceries": {"shop": "supermarket"},
+    "fuel": {"amenity": "fuel"},
+    "bakery": {"shop": "bakery"},
+    "lunch": {"amenity": "restaurant"},
+    "coffee": {"amenity": "cafe"},
+    "breakfast": {"amenity": "fast_food"},
+    "bookstore": {"shop": "books"},
+    "rest": {"tourism": "hotel"},
+    "mall": {"shop": "mall"},
+}
+CITY_START = (47.1410, 9.5209)
+#: The paper's Example 1, the warm-start target's problem.
+SUPERMARKET = {
+    "name": "supermarket",
+    "environment": {
+        "grid": {
+            "size": [20, 20],
+            "connectivity": 4,
+            "obstacles": [[3, 4], [4, 4], [5, 4], [6, 4], [7, 4], [10, 10], [10, 11], [10, 12], [11, 10], [12, 10]],
+        },
+        "labels": {"ice_cream_s": [[14, 15]], "bread_bakery": [[2, 9]], "ice_cream_shop": [[9, 2]]},
+        "start": [0, 0],
+    },
+    "formula": "F bread_s & F ice_cream_s",
+    "relaxations": [
+        {"from": "bread_s", "to": "bread_bakery", "cost": 5},
+        {"from": "ice_cream_s", "to": "ice_cream_shop", "cost": 7},
+        {"from": "ice_cream_s", "to": None, "cost": 12},
+    ],
+    "lambda": 1.0,
+    "gamma": 15,
+}
 
 
 @dataclass(frozen=True)
@@ -42,7 +78,7 @@ class Workload:
     present: tuple  # propositions placed in the environment (substituted ones absent)
     locations: int  # how many labelled locations (Table I's |AP| column)
     paper_gammas: tuple
-    city_problem: str  # the same task on Liechtenstein, in problems/
+    city_problem: str  # the same task on Liechtenstein, as problems/ ships it (see city_problem)
 
     def counts(self) -> dict[str, int]:
         """Locations per proposition: one each, the remainder round-robin."""
@@ -236,9 +272,37 @@ def bench_workload(
     return [default, h0, *others]
 
 
-def warm_supermarket(cache_dir: Path) -> float:
-    """Wall time of a warm ``tlplan solve problems/supermarket.yaml`` (JIT cache present)."""
-    problem = Path(__file__).resolve().parent.parent / "problems" / "supermarket.yaml"
+def city_problem(workload: Workload, osm_file: Path, workdir: Path) -> Path:
+    """The workload's task on Liechtenstein (``problems/city-*.yaml``), written into ``workdir``:
+    labels from OSM tags, the start in Vaduz.  Generated, so that bench runs from any install."""
+    problem = {
+        "name": workload.city_problem.removesuffix(".yaml"),
+        "environment": {
+            "osm": {"file": str(osm_file), "network_type": "drive"},
+            "labels": {prop: {"tags": CITY_TAGS[prop]} for prop in CITY_TAGS if prop in workload.present},
+            "start": {"point": list(CITY_START)},
+        },
+        "formula": workload.formula,
+        "lambda": 1.0,
+        "gamma": workload.paper_gammas[0],
+    }
+    if workload.relaxations:
+        problem["relaxations"] = workload.relaxations
+    path = workdir / workload.city_problem
+    path.write_text(yaml.safe_dump(problem, sort_keys=False))
+    return path
+
+
+def supermarket_problem(workdir: Path) -> Path:
+    """The paper's Example 1 (``problems/supermarket.yaml``), written into ``workdir``."""
+    path = workdir / "supermarket.yaml"
+    path.write_text(yaml.safe_dump(SUPERMARKET, sort_keys=False))
+    return path
+
+
+def warm_supermarket(cache_dir: Path, workdir: Path) -> float:
+    """Wall time of a warm ``tlplan solve supermarket.yaml`` (JIT cache present)."""
+    problem = supermarket_problem(workdir)
     cmd = [sys.executable, "-m", "tlplan.cli", "solve", str(problem), "-q", "--cache-dir", str(cache_dir)]
     subprocess.run(cmd, capture_output=True, check=False)
     t0 = time.perf_counter()
@@ -256,6 +320,7 @@ def run_bench(
     time_limit: float,
     n_nodes: int = CITY_NODES,
     progress=lambda text: None,
+    osm_file: Path = CITY_OSM_FILE,
 ) -> str:
     """Run the benchmark and return (and write) the Markdown report."""
     from tlplan.report.bench import report
@@ -271,14 +336,14 @@ def run_bench(
         runs += bench_workload(
             w, "synthetic", synthetic_problem(w, gr, co, workdir, seed), cache_dir, time_limit, sweep, progress
         )
-    problems_dir = Path(__file__).resolve().parent.parent / "problems"
-    if city:
+    if city and not osm_file.is_file():
+        progress(f"no {osm_file}: the city runs are left out (give --osm-file)")
+    elif city:
         for w in chosen:
-            runs += bench_workload(
-                w, "liechtenstein", problems_dir / w.city_problem, cache_dir, time_limit, False, progress
-            )
-    progress("warm start of problems/supermarket.yaml")
-    warm = warm_supermarket(cache_dir)
+            problem = city_problem(w, osm_file.resolve(), workdir)
+            runs += bench_workload(w, "liechtenstein", problem, cache_dir, time_limit, False, progress)
+    progress("warm start of supermarket.yaml")
+    warm = warm_supermarket(cache_dir, workdir)
     command = "tlplan bench " + " ".join(sys.argv[2:]) if sys.argv[1:2] == ["bench"] else "tlplan bench"
     text = report(runs, warm, command=command, machine=_machine(), seed=seed, n_nodes=n_nodes)
     if output is not None:

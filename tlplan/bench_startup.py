@@ -27,9 +27,8 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from tlplan.bench import WORKLOADS, run_solve, synthetic_graph, synthetic_problem
+from tlplan.bench import WORKLOADS, run_solve, supermarket_problem, synthetic_graph, synthetic_problem
 
-SUPERMARKET = Path(__file__).resolve().parent.parent / "problems" / "supermarket.yaml"
 #: Workloads whose h0 and paper searches also run with ``auto`` against the kernel (the smaller h0s).
 COMPILED_SPEED_WORKLOADS = ("phi1", "phi1-relax", "phi2-relax")
 #: Marks of the report's section in ``docs/benchmarks.md``.
@@ -123,13 +122,14 @@ def run_startup_bench(
     progress(f"synthetic {n_nodes:,}-node graph")
     gr, co = synthetic_graph(workdir, seed, n_nodes)
     problems = {w.name: synthetic_problem(w, gr, co, workdir, seed) for w in WORKLOADS if not names or w.name in names}
+    supermarket = supermarket_problem(workdir)
     progress("tlplan warmup, and each graph converted once")
     warm_up(warm_home)
-    for problem in (SUPERMARKET, *problems.values()):
+    for problem in (supermarket, *problems.values()):
         measure(problem, "warm", 1, graph_cache, warm_home, time_limit)
     t0 = time.perf_counter()
     rows = []
-    for problem in (SUPERMARKET, *problems.values()):
+    for problem in (supermarket, *problems.values()):
         for start in ("cold", "warm"):
             progress(f"{problem.stem}: {start}, {runs} runs")
             rows.append(measure(problem, start, runs, graph_cache, warm_home, time_limit))

@@ -249,6 +249,13 @@ def warmup(check, quiet):
 )
 @click.option("--city/--no-city", default=True, show_default=True, help="Also run the tasks on Liechtenstein.")
 @click.option(
+    "--osm-file",
+    type=click.Path(dir_okay=False, path_type=Path),
+    default=Path("../shared/data/osm/liechtenstein.osm.pbf"),
+    show_default=True,
+    help="The Liechtenstein extract of the city runs (left out when it is missing).",
+)
+@click.option(
     "--sweep/--no-sweep",
     default=True,
     show_default=True,
@@ -290,7 +297,7 @@ def warmup(check, quiet):
     help="With --startup: fresh processes per measurement.",
 )
 @user_errors
-def bench(output, workdir, seed, names, city, sweep, time_limit, nodes, batch_only, startup_only, runs):
+def bench(output, workdir, seed, names, city, osm_file, sweep, time_limit, nodes, batch_only, startup_only, runs):
     """Measure the paper's Table I workloads with every engine and heuristic."""
     from rich.console import Console
 
@@ -334,6 +341,7 @@ def bench(output, workdir, seed, names, city, sweep, time_limit, nodes, batch_on
         time_limit,
         nodes,
         progress=lambda msg: console.log(msg),
+        osm_file=osm_file,
     )
     if output is None:
         click.echo(text, nl=False)
