@@ -321,30 +321,10 @@ class Problem:
         return self.source.line_of(path) if self.source is not None else 1
 
     def locate(self, err: TlplanError, prefix: tuple = ()) -> TlplanError:
-        """``err`` with ``file:LINE: key.path:`` in front of its message.
-
-        A :class:`ProblemError` is placed at its ``path`` (taken relative to
-        ``prefix`` unless it starts with a top-level key); any other error at
-        ``prefix``.  The result has the same class and attributes as ``err``;
-        an error already located is returned as it is.
-        """
-        if getattr(err, "located", False) or self.source is None:
-            return err
-        path = tuple(getattr(err, "path", ()) or ())
-        if isinstance(err, ProblemError):
-            reason = err.reason
-            if not path or (path[0] not in TOP.keys and tuple(prefix[:1]) != path[:1]):
-                path = tuple(prefix) + path
-        else:
-            reason, path = str(err), tuple(prefix)
-        new = type(err).__new__(type(err))
-        new.__dict__.update(err.__dict__)
-        new.args = (self.source.message(reason, path, getattr(err, "line", None)),)
-        if isinstance(new, ProblemError):
-            new.path = path
-        new.located = True
-        new.__cause__ = err
-        return new
+        """``err`` with ``file:LINE: key.path:`` in front of its message
+        (:meth:`LocatedYAML.locate`; a path starting with a top-level key is
+        taken as it is, any other relative to ``prefix``)."""
+        return err if self.source is None else self.source.locate(err, prefix, top_keys=TOP.keys)
 
     @contextmanager
     def located(self, prefix: tuple = ()):

@@ -14,15 +14,17 @@ from __future__ import annotations
 import difflib
 import math
 import re
-from collections.abc import Callable
+from collections.abc import Callable, Collection
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, TypeVar
 
 import yaml
 from yaml.nodes import MappingNode, ScalarNode, SequenceNode
 
-from tlplan.errors import ProblemError
+from tlplan.errors import ProblemError, TlplanError
+
+E = TypeVar("E", bound=TlplanError)
 
 __all__ = [
     "LocatedYAML",
@@ -129,14 +131,32 @@ class LocatedYAML:
             line = self.line_of(path)
         return f"{self.file}:{line}: {where}: {reason}" if where else f"{self.file}:{line}: {reason}"
 
-    def locate(self, err: ProblemError) -> ProblemError:
-        """Return ``err`` with the file, line and key path prefixed (an error
-        already located is returned unchanged)."""
-        if getattr(err, "located", False):
+    def locate(self, err: E, prefix: tuple = (), top_keys: Collection[str] = ()) -> E:
+        """``err`` with ``file:LINE: key.path:`` in front of its message: the one
+        place errors get their location.
+
+        A :class:`ProblemError` is placed at its ``path``, taken relative to
+        ``prefix`` unless it starts with one of ``top_keys`` (or with ``prefix``'s
+        own first key); any other error at ``prefix``.  The result has the same
+        class and attributes as ``err``; an error already located is returned as
+        it is.
+        """
+        if err.located:
             return err
-        new = ProblemError(self.message(err.reason, err.path, getattr(err, "line", None)), path=err.path)
-        new.reason = err.reason
+        path = tuple(getattr(err, "path", ()) or ())
+        if isinstance(err, ProblemError):
+            reason = err.reason
+            if not path or (path[0] not in top_keys and tuple(prefix[:1]) != path[:1]):
+                path = tuple(prefix) + path
+        else:
+            reason, path = str(err), tuple(prefix)
+        new = type(err).__new__(type(err))  # not type(err)(...): subclasses take other arguments
+        new.__dict__.update(err.__dict__)
+        new.args = (self.message(reason, path, getattr(err, "line", None)),)
+        if isinstance(new, ProblemError):
+            new.path = path
         new.located = True
+        new.__cause__ = err
         return new
 
     def show(self, value, path=()) -> str:
