@@ -2,12 +2,26 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from tlplan.errors import FormulaSyntaxError, NotCoSafeError
-from tlplan.logic.formula import Atom, Binary, Const, Unary, atoms, check_cosafe, parse, to_nnf, to_text
+from tlplan.logic.formula import (
+    Atom,
+    Binary,
+    Classes,
+    Const,
+    Unary,
+    atoms,
+    check_cosafe,
+    parse,
+    syntactic_classes,
+    to_nnf,
+    to_text,
+)
 
 
 @pytest.mark.parametrize(
@@ -31,6 +45,21 @@ from tlplan.logic.formula import Atom, Binary, Const, Unary, atoms, check_cosafe
         ("<> a && [] b || c", "((F a) & (G b)) | c"),
         ("GFa", "G (F a)"),
         ("1 & 0 | true & false", "(true & false) | (true & false)"),
+        ("TRUE & False", "true & false"),
+        # xor sits between | and &, as in Spot
+        ("a | b xor c & d", "a | (b xor (c & d))"),
+        ("a xor b -> c", "(a xor b) -> c"),
+        # Spot's other spellings
+        ("a => b <=> c", "a -> (b <-> c)"),
+        ("a --> b <--> c", "a -> (b <-> c)"),
+        ("a ^ b", "a xor b"),
+        ("a /\\ b \\/ ~c", "(a & b) | !c"),
+        ("a + b", "a | b"),
+        ("a V b", "a R b"),
+        ("()a", "X a"),
+        ("◇ a ∧ □ b → ○ c ↔ ¬d ⊕ e", "(F a & G b) -> (X c <-> (!d xor e))"),
+        # associative chains are one balanced tree, however they are parenthesised
+        ("a & (b & c) & d", "((a & b) & c) & d"),
     ],
 )
 def test_precedence(text, expected):
@@ -69,6 +98,9 @@ def test_atoms():
         ("F", 1, "missing operand"),
         ("Ab", 0, "unexpected character"),
         ("F (a U)", 6, "missing operand"),
+        ("(a b)", 3, "expected an operator"),
+        ("a xor", 5, "missing operand"),
+        ("xor a", 0, "missing operand"),
     ],
 )
 def test_syntax_errors_point_at_the_column(text, column, words):
@@ -96,8 +128,12 @@ def test_nnf_pushes_negations_to_atoms():
     }
     for text, expected in cases.items():
         assert to_nnf(parse(text)) == parse(expected), text
-    weak = to_nnf(parse("!X a"))
-    assert weak == Unary("WX", Unary("!", Atom("a")))
+    # X is its own dual (infinite words: the robot goes on), as in Spot's classes
+    assert to_nnf(parse("!X a")) == Unary("X", Unary("!", Atom("a")))
+    assert to_nnf(parse("a <-> b")) == parse("a & b | !a & !b")
+    assert to_nnf(parse("!(a <-> b)")) == parse("a & !b | !a & b")
+    assert to_nnf(parse("a xor b")) == parse("a & !b | !a & b")
+    assert to_nnf(parse("!(a xor b)")) == parse("a & b | !a & !b")
 
 
 @pytest.mark.parametrize(
@@ -114,6 +150,11 @@ def test_nnf_pushes_negations_to_atoms():
         "!(a | !F b)",
         "true",
         "false",
+        # Spot's guarantee class: a negated X is an X, <-> and xor join X-only subformulas
+        "F a & !X b",
+        "Xa <-> Xb",
+        "F (X a xor !X X b) U c",
+        "!(X a <-> b)",
     ],
 )
 def test_cosafe_formulas_pass(text):
@@ -128,9 +169,11 @@ def test_cosafe_formulas_pass(text):
         ("F a & !F b", "!F b", 6),
         ("a W b", "a W b", 0),
         ("F (a R b)", "a R b", 3),
-        ("F a & !X b", "!X b", 6),
+        ("F a & !X F b", "F b", 9),
         ("!(a -> F b)", "F b", 7),
         ("F a <-> b", "F a <-> b", 0),
+        ("a & (X b xor F c)", "X b xor F c", 5),
+        ("!(a U b) xor X c", "!(a U b) xor X c", 0),
         ("!(!G a)", "!(!G a)", 0),
     ],
 )
@@ -169,6 +212,10 @@ TOKENS = [
     "||",
     "->",
     "<->",
+    "xor",
+    "^",
+    "=>",
+    "<=>",
     "X",
     "F",
     "G",
@@ -200,3 +247,25 @@ def test_parser_fuzz_raises_only_formula_errors(text):
         assert 0 <= err.column <= len(text)
     else:
         assert parse(to_text(f)) == f
+
+
+def _spot_kind_cases():
+    path = Path(__file__).parent / "data" / "spot_kind.txt"
+    for line in path.read_text(encoding="utf-8").splitlines():
+        if line and not line.startswith("#"):
+            formula, letters = line.rsplit(",", 1)
+            yield pytest.param(formula, letters, id=formula)
+
+
+@pytest.mark.parametrize("text, letters", list(_spot_kind_cases()))
+def test_classes_are_spots(text, letters):
+    """Spot's own verdicts (tests/core/kind.test): safety, guarantee, obligation,
+    and the co-safety check accepts exactly the guarantee formulas."""
+    f = parse(text)
+    classes = syntactic_classes(f)[id(f)]
+    assert classes == Classes(safety="s" in letters, guarantee="g" in letters, obligation="o" in letters)
+    if classes.guarantee:
+        check_cosafe(f, text)
+    else:
+        with pytest.raises(NotCoSafeError):
+            check_cosafe(f, text)
