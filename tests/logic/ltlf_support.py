@@ -35,11 +35,27 @@ cosafe_formulas = st.recursive(
     ),
     max_leaves=7,
 )
+# Spot's safety-and-guarantee fragment: Boolean and X only, closed under <-> and xor.
+x_only_formulas = st.recursive(
+    boolean_formulas,
+    lambda sub: (
+        st.builds(Binary, st.sampled_from(["&", "|", "<->", "xor"]), sub, sub)
+        | st.builds(Unary, st.sampled_from(["X", "!"]), sub)
+    ),
+    max_leaves=4,
+)
+guarantee_formulas = st.recursive(
+    cosafe_formulas | st.builds(Binary, st.sampled_from(["<->", "xor"]), x_only_formulas, x_only_formulas),
+    lambda sub: st.builds(Binary, st.sampled_from(["&", "|", "U"]), sub, sub) | st.builds(Unary, st.just("F"), sub),
+    max_leaves=4,
+)
 words = st.lists(st.frozensets(st.sampled_from(AP)), min_size=1, max_size=6)
 
 
 def holds(f: Formula, word: list, i: int = 0) -> bool:
-    """Whether the non-empty finite ``word`` satisfies ``f`` from position ``i``."""
+    """Whether the non-empty finite ``word`` satisfies ``f`` from position ``i``
+    (LTLf, strong X; a negated X is LTLf's weak next, so the DFA's language is
+    checked on the negation normal form, where ``!X f`` is ``X !f``)."""
     n = len(word)
     if isinstance(f, Const):
         return f.value
@@ -50,8 +66,6 @@ def holds(f: Formula, word: list, i: int = 0) -> bool:
             return not holds(f.arg, word, i)
         if f.op == "X":
             return i + 1 < n and holds(f.arg, word, i + 1)
-        if f.op == "WX":
-            return i + 1 >= n or holds(f.arg, word, i + 1)
         if f.op == "F":
             return any(holds(f.arg, word, j) for j in range(i, n))
         return all(holds(f.arg, word, j) for j in range(i, n))  # G
@@ -65,6 +79,8 @@ def holds(f: Formula, word: list, i: int = 0) -> bool:
         return not left(i) or right(i)
     if f.op == "<->":
         return left(i) == right(i)
+    if f.op == "xor":
+        return left(i) != right(i)
     if f.op == "U":
         return any(right(j) and all(left(k) for k in range(i, j)) for j in range(i, n))
     if f.op == "M":

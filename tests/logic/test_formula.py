@@ -10,6 +10,7 @@ from hypothesis import strategies as st
 
 from tlplan.errors import FormulaSyntaxError, NotCoSafeError
 from tlplan.logic.formula import (
+    MAX_DEPTH,
     Atom,
     Binary,
     Classes,
@@ -17,6 +18,7 @@ from tlplan.logic.formula import (
     Unary,
     atoms,
     check_cosafe,
+    depth,
     parse,
     syntactic_classes,
     to_nnf,
@@ -269,3 +271,48 @@ def test_classes_are_spots(text, letters):
     else:
         with pytest.raises(NotCoSafeError):
             check_cosafe(f, text)
+
+
+# -- deep and long formulas: no RecursionError, a limit with a caret instead ----
+
+
+def test_long_flat_chains_are_balanced():
+    for n in (1_000, 20_000):
+        text = " & ".join(f"p{i}" for i in range(n))
+        f = parse(text)
+        assert depth(f) == (n - 1).bit_length()
+        assert atoms(f) == tuple(sorted(f"p{i}" for i in range(n)))
+        assert parse(to_text(f)) == f
+        assert check_cosafe(f, text) == f
+
+
+def test_hundreds_of_parentheses_parse():
+    assert parse("(" * 500 + "a" + ")" * 500) == Atom("a")
+    chain = "(" * 500 + "a" + "".join(f" & b{i})" for i in range(500))
+    assert depth(parse(chain)) == 9  # one balanced conjunction of 501 terms
+
+
+@pytest.mark.parametrize(
+    "text, column",
+    [
+        ("X " * 500 + "a", 2 * 299),  # the 201st operator from the inside
+        ("! " * 500 + "a", 2 * 299),
+        ("F (" * 300 + "a" + ")" * 300, 3 * 99),
+        (" U ".join(f"a{i}" for i in range(300)), None),
+        (" -> ".join(f"a{i}" for i in range(300)), None),
+    ],
+)
+def test_too_deep_formulas_are_refused_with_a_caret(text, column):
+    with pytest.raises(FormulaSyntaxError, match="nested too deeply: more than 200 levels") as info:
+        parse(text)
+    if column is not None:
+        assert info.value.column == column
+    assert str(info.value).splitlines()[2].index("^") - 2 == info.value.column
+
+
+def test_the_deepest_formula_allowed_goes_through_every_pass():
+    text = "X " * MAX_DEPTH + "a"
+    f = parse(text)
+    assert depth(f) == MAX_DEPTH
+    assert to_text(to_nnf(f)) == text
+    assert syntactic_classes(f)[id(f)].guarantee

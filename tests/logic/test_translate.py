@@ -7,22 +7,39 @@ import itertools
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
-from ltlf_support import PAPER_FORMULAS, cosafe_formulas, some_prefix_holds, words
+from ltlf_support import PAPER_FORMULAS, cosafe_formulas, guarantee_formulas, some_prefix_holds, words
 
 from tlplan.errors import NotCoSafeError, TlplanError
 from tlplan.logic.bdd import FALSE
-from tlplan.logic.formula import parse, to_text
+from tlplan.logic.formula import MAX_DEPTH, parse, to_nnf, to_text
 from tlplan.logic.translate import translate
 
 
 @settings(max_examples=300, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-@given(cosafe_formulas, st.lists(words, min_size=10, max_size=10))
+@given(cosafe_formulas | guarantee_formulas, st.lists(words, min_size=10, max_size=10))
 def test_dfa_verdict_is_the_ltlf_verdict(f, sample):
     text = to_text(f)
     dfa = translate(text)
-    formula = parse(text)
+    formula = to_nnf(parse(text))
     for word in sample:
         assert dfa.accepts(word) == some_prefix_holds(formula, word), (text, word)
+
+
+@pytest.mark.parametrize(
+    "text, same_as",
+    [
+        ("Xa <-> Xb", "X (a & b | !a & !b)"),
+        ("X a xor X X b", "X (a & X !b | !a & X b)"),
+        ("!X a", "X !a"),
+        ("F (a ^ b) & (c => F d)", "F (a & !b | !a & b) & (!c | F d)"),
+    ],
+)
+def test_guarantee_formulas_mean_their_co_safe_forms(text, same_as):
+    dfa, other = translate(text), translate(same_as)
+    letters = [frozenset(c) for k in range(len(dfa.ap) + 1) for c in itertools.combinations(dfa.ap, k)]
+    for n in (1, 2, 3):
+        for word in itertools.product(letters, repeat=n):
+            assert dfa.accepts(list(word)) == other.accepts(list(word)), (text, word)
 
 
 @settings(max_examples=100, deadline=None)
@@ -134,3 +151,30 @@ def test_scale_conjunction_of_eventually():
     dfa = translate(" & ".join(f"F p{i}" for i in range(1, 9)))
     assert dfa.n_states == 2**8
     assert len(dfa.transitions) == 3**8  # each state: one edge per subset of what is left
+
+
+# -- long and deep formulas translate without RecursionError -------------------
+
+
+def test_a_20000_proposition_conjunction_is_one_guard():
+    names = [f"p{i}" for i in range(20_000)]
+    dfa = translate(" & ".join(names))
+    assert dfa.n_states == 2 and dfa.ap == tuple(names)
+    assert dfa.accepts([set(names)]) and not dfa.accepts([set(names[1:])])
+
+
+@pytest.mark.parametrize(
+    "text, n_states",
+    [
+        (" | ".join(f"F p{i}" for i in range(1000)), 2),  # F f | F g = F (f | g)
+        (" & ".join(f"X p{i}" for i in range(1000)), 3),  # X f & X g = X (f & g)
+        ("(" * 300 + "a" + ")" * 300 + " & F b", 3),
+        ("X " * (MAX_DEPTH - 1) + "a", MAX_DEPTH + 1),
+        ("F (" * (MAX_DEPTH - 1) + "a" + ")" * (MAX_DEPTH - 1), 2),
+        (" U ".join(f"a{i}" for i in range(MAX_DEPTH)), MAX_DEPTH),  # nested untils: linear, not exponential
+        ("".join(f"a{i} {'|&'[i % 2]} (" for i in range(MAX_DEPTH - 1)) + "z" + ")" * (MAX_DEPTH - 1), 2),
+        (" -> ".join(f"a{i}" for i in range(MAX_DEPTH - 1)) + " -> F z", 3),
+    ],
+)
+def test_deep_and_long_formulas(text, n_states):
+    assert translate(text).n_states == n_states

@@ -23,15 +23,35 @@ from __future__ import annotations
 
 from collections.abc import Iterable, Mapping
 
+from tlplan.errors import TlplanError
+
 FALSE = 0
 TRUE = 1
 
 # The level of the two terminals: below every variable.
 _TERMINAL_LEVEL = 1 << 30
 
+# The most cubes a printed guard may have (a 20-deep xor has 2^19).
+MAX_CUBES = 100_000
+
+# Guards printed by prefixing literals are stored every this many nodes.
+_RUN = 64
+
 # Up to this many variables the connectives recurse (one frame per variable,
 # well inside Python's limit, and faster); beyond it they use an explicit stack.
 RECURSIVE_VARIABLES = 256
+
+
+class GuardTooLargeError(TlplanError):
+    """A guard whose sum of products has more cubes than allowed."""
+
+
+def _check_size(cubes: tuple, max_cubes: int) -> None:
+    if len(cubes) > max_cubes:
+        raise GuardTooLargeError(
+            f"a guard has more than {max_cubes} cubes as a sum of products (a long chain of <-> or xor?); "
+            "it cannot be printed"
+        )
 
 
 class BDD:
@@ -201,20 +221,10 @@ class BDD:
         return self.apply_or(self.apply_not(u), v)
 
     def conjoin(self, us: Iterable[int]) -> int:
-        return self._balanced(list(us), self.apply_and, TRUE)
+        return fold_balanced(list(us), self.apply_and, TRUE)
 
     def disjoin(self, us: Iterable[int]) -> int:
-        return self._balanced(list(us), self.apply_or, FALSE)
-
-    @staticmethod
-    def _balanced(us: list[int], combine, unit: int) -> int:
-        """Combine pairwise, round by round: ``n log n`` node work for a long
-        list in variable order, where a left fold rebuilds a chain ``n`` times."""
-        if not us:
-            return unit
-        while len(us) > 1:
-            us = [combine(us[i], us[i + 1]) if i + 1 < len(us) else us[i] for i in range(0, len(us), 2)]
-        return us[0]
+        return fold_balanced(list(us), self.apply_or, FALSE)
 
     # -- queries -----------------------------------------------------------
 
@@ -312,41 +322,54 @@ class BDD:
 
         def show(u: int) -> str:
             # Most guards are l & rest or l | rest with a literal l on top, and
-            # share their rests: print each rest once and prefix it, so a node
-            # costs one concatenation.
+            # share their rests: print each rest once and prefix it.  A run of
+            # such nodes is joined in one go, stored every _RUN nodes, so a
+            # 20,000-literal cube is not copied 20,000 times.
             chain, w = [], u
             while w not in texts and self._one_sided(w) is not None:
                 chain.append(w)
                 w = self._one_sided(w)[2]
             if w not in texts:
                 texts[w] = from_cover(w)
-            for node in reversed(chain):
-                lit, is_cube, rest = self._one_sided(node)
-                if not is_cube:
-                    texts[node] = literal(lit) + " | " + texts[rest]
-                elif rest == TRUE or rest in one_cube:
-                    texts[node] = literal(lit) if rest == TRUE else literal(lit) + conjunction + texts[rest]
-                    one_cube.add(node)
-                else:
+            base, above, cube = w, [], w in one_cube
+            for i, node in enumerate(reversed(chain)):
+                lit, is_cube, _ = self._one_sided(node)
+                if is_cube and not cube:  # l & (several cubes): distribute
                     texts[node] = from_cover(node)
+                    base, above, cube = node, [], node in one_cube
+                    continue
+                above.append((literal(lit), conjunction if is_cube else " | "))
+                cube = cube and is_cube
+                if len(above) == _RUN or i == len(chain) - 1:
+                    tail = "" if base == TRUE else above[0][1] + texts[base]
+                    texts[node] = "".join(t + sep for t, sep in reversed(above[1:])) + above[0][0] + tail
+                    if cube:
+                        one_cube.add(node)
+                    base, above = node, []
             return texts[u]
 
         return show
 
-    def cover(self, u: int) -> tuple[tuple[int, ...], ...]:
+    def cover(self, u: int, max_cubes: int = MAX_CUBES) -> tuple[tuple[int, ...], ...]:
         """An irredundant sum of products of ``u`` (Minato–Morreale, as Spot prints guards).
 
         Each cube is a tuple of literals ``2 * level + negated`` in variable
         order; cubes are sorted by length, then by their literals.  Computed
         once per node, so printing an automaton costs time linear in its size
         however many edges share a guard.
+
+        Raises
+        ------
+        GuardTooLargeError
+            When the cover would have more than ``max_cubes`` cubes (a parity
+            of n propositions has 2^(n-1)): no sum of products of it is readable.
         """
         cubes = self._cover_cache.get(u)
         if cubes is None:
-            cubes = self._cover_cache[u] = tuple(sorted(self._isop(u, u)[1], key=lambda c: (len(c), c)))
+            cubes = self._cover_cache[u] = tuple(sorted(self._isop(u, u, max_cubes)[1], key=lambda c: (len(c), c)))
         return cubes
 
-    def _isop(self, lower: int, upper: int) -> tuple[int, tuple[tuple[int, ...], ...]]:
+    def _isop(self, lower: int, upper: int, max_cubes: int) -> tuple[int, tuple[tuple[int, ...], ...]]:
         """``(f, cubes)``: an irredundant cover ``cubes`` of some ``f`` with
         ``lower <= f <= upper``, without recursion (one frame per variable
         would not do for thousands of propositions).
@@ -392,6 +415,7 @@ class BDD:
                 literal, is_cube, _ = self._one_sided(lo)
                 below = results.pop()[1]
                 cubes = tuple((literal, *c) for c in below) if is_cube else ((literal,), *below)
+                _check_size(cubes, max_cubes)
                 memo[lo, lo] = (lo, cubes)
                 results.append(memo[lo, lo])
             else:
@@ -402,6 +426,7 @@ class BDD:
                 cubes = (
                     tuple((2 * level + 1, *c) for c in side0[1]) + tuple((2 * level, *c) for c in side1[1]) + rest[1]
                 )
+                _check_size(cubes, max_cubes)
                 memo[lo, up] = (f, cubes)
                 results.append((f, cubes))
         return results[0]
@@ -419,3 +444,19 @@ class BDD:
 
     def _cofactors(self, u: int, level: int) -> tuple[int, int]:
         return (self._low[u], self._high[u]) if self._level[u] == level else (u, u)
+
+
+def fold_balanced(items: list, combine, unit):
+    """Combine ``items`` pairwise, round by round (``combine`` associative).
+
+    A left fold over a long list in variable order rebuilds a growing chain
+    at every step (quadratic); pairwise rounds do ``n log n`` work.
+
+    >>> fold_balanced([1, 2, 3, 4, 5], lambda a, b: a + b, 0)
+    15
+    """
+    if not items:
+        return unit
+    while len(items) > 1:
+        items = [combine(items[i], items[i + 1]) if i + 1 < len(items) else items[i] for i in range(0, len(items), 2)]
+    return items[0]

@@ -1,4 +1,4 @@
-"""LTL formulas in Spot's infix syntax: parsing, negation normal form, co-safety.
+r"""LTL formulas in Spot's infix syntax: parsing, negation normal form, co-safety.
 
 Precedence, from loosest to tightest (as in Spot's grammar, ``tl/parse.yy``):
 
@@ -500,7 +500,7 @@ def to_nnf(f: Formula, negate: bool = False) -> Formula:
     >>> to_text(to_nnf(parse("!(a U F b)")))
     '!a R G !b'
     >>> to_text(to_nnf(parse("!X a xor b")))
-    'X !a & !b | !X !a & b'
+    'X !a & !b | X a & b'
     """
     done: dict[tuple[int, bool], Formula] = {}
     stack: list[tuple[Formula, bool, bool]] = [(f, negate, False)]

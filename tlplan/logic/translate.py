@@ -38,9 +38,9 @@ import gc
 from contextlib import contextmanager
 
 from tlplan.errors import TlplanError
-from tlplan.logic.bdd import BDD, FALSE, TRUE
+from tlplan.logic.bdd import BDD, FALSE, TRUE, GuardTooLargeError, fold_balanced
 from tlplan.logic.dfa import DFA
-from tlplan.logic.formula import Atom, Const, Formula, Unary, check_cosafe, parse, to_text
+from tlplan.logic.formula import Atom, Const, Formula, Unary, check_cosafe, children, parse, postorder, to_text
 
 # A residual: a set of conjunctions (frozensets of element ids); the empty set
 # is false, the set holding the empty conjunction is true.
@@ -54,6 +54,11 @@ RES_MORE: Residual = frozenset({frozenset({0})})
 Partition = dict  # Residual -> BDD guard, cells with the false residual left out
 
 T_TRUE, T_FALSE = 0, 1  # term ids of the constants
+# Conjunctions of residuals up to this long remember the partition of every
+# suffix (residuals share tails); longer ones are combined pairwise.
+_REMEMBERED_SUFFIX = 64
+# State names longer than this are cut (a name is for reading; <-> nests double).
+NAME_LIMIT = 500
 
 
 def translate(formula: str | Formula, backend: str = "native") -> DFA:
@@ -125,6 +130,7 @@ class _Progression:
     def __init__(self, nnf: Formula):
         self.bdd = BDD()
         self.ap: list[str] = []
+        self._declared: set[str] = set()
         self.keys: list[tuple] = [("const", True), ("const", False)]
         self.ids: dict[tuple, int] = {k: i for i, k in enumerate(self.keys)}
         self.root = self.term(nnf)
@@ -133,23 +139,29 @@ class _Progression:
         self._residual_of: dict[int, Residual] = {}
         self._simplified: dict[Residual, Residual] = {}
         self._implies: dict[tuple[int, int], bool] = {}
+        self._texts: dict[int, str] = {}
 
     # -- interning ---------------------------------------------------------
 
     def term(self, f: Formula) -> int:
-        """The id of the canonical term of an NNF formula."""
-        if isinstance(f, Const):
-            return T_TRUE if f.value else T_FALSE
-        if isinstance(f, Atom):
-            return self.literal(f.name, True)
-        if isinstance(f, Unary):
-            if f.op == "!":
-                return self.literal(f.arg.name, False)
-            return self.unary(f.op, self.term(f.arg))
-        left, right = self.term(f.left), self.term(f.right)
-        if f.op in ("&", "|"):
-            return self.junction(f.op, (left, right))
-        return self.until(left, right) if f.op == "U" else self.strong_release(left, right)
+        """The id of the canonical term of an NNF formula (a DAG: each node once)."""
+        terms: dict[int, int] = {}
+        for g in postorder(f):
+            terms[id(g)] = self._term_of(g, [terms[id(c)] for c in children(g)])
+        return terms[id(f)]
+
+    def _term_of(self, g: Formula, parts: list[int]) -> int:
+        if isinstance(g, Const):
+            return T_TRUE if g.value else T_FALSE
+        if isinstance(g, Atom):
+            return self.boolean(self.literal(g.name, True))
+        if isinstance(g, Unary):
+            if g.op == "!":
+                return self.boolean(self.literal(g.arg.name, False))
+            return self.unary(g.op, parts[0])
+        if g.op in ("&", "|"):
+            return self.junction(g.op, tuple(parts))
+        return self.until(*parts) if g.op == "U" else self.strong_release(*parts)
 
     def intern(self, key: tuple) -> int:
         i = self.ids.get(key)
@@ -159,10 +171,15 @@ class _Progression:
         return i
 
     def literal(self, name: str, positive: bool) -> int:
-        if name not in self.ap:
+        """The BDD of a literal; the first appearance of ``name`` declares its variable."""
+        if name not in self._declared:
+            self._declared.add(name)
             self.ap.append(name)  # BDD order = order of first appearance, as in Spot
-            self.bdd.declare(name)
-        return self.intern(("lit", name, positive))
+        return self.bdd.literal(name, positive)
+
+    def boolean(self, node: int) -> int:
+        """The term of a Boolean function (one element, however many propositions)."""
+        return T_TRUE if node == TRUE else T_FALSE if node == FALSE else self.intern(("bool", node))
 
     def unary(self, op: str, arg: int) -> int:
         if arg == T_FALSE or op == "F" and arg == T_TRUE:
@@ -183,41 +200,81 @@ class _Progression:
         return self.unary("F", left) if right == T_TRUE else self.intern(("M", left, right))
 
     def junction(self, op: str, parts: tuple[int, ...]) -> int:
-        """Flattened, sorted, deduplicated ``&`` / ``|``; absorbs constants and ``p`` with ``!p``."""
+        """Flattened, sorted, deduplicated ``&`` / ``|``; constants absorbed.
+
+        The Boolean parts become one Boolean term (so ``p & !p`` is false and
+        a 20,000-proposition conjunction is one guard), the ``X`` parts one
+        ``X`` (``X f & X g = X (f & g)``, strong next), and in a disjunction
+        the ``F`` parts one ``F`` (``F f | F g = F (f | g)``).
+        """
         unit, zero = (T_TRUE, T_FALSE) if op == "&" else (T_FALSE, T_TRUE)
         flat: set[int] = set()
         for p in parts:
             key = self.keys[p]
             flat.update(key[1] if key[0] == op else (p,))
         flat.discard(unit)
-        if zero in flat or any(self._complement(p) in flat for p in flat):
+        if zero in flat:
+            return zero
+        merge = ("bool", "X") if op == "&" else ("bool", "X", "F")
+        by_kind: dict[str, list[int]] = {}
+        for p in flat:
+            if self.keys[p][0] in merge:
+                by_kind.setdefault(self.keys[p][0], []).append(p)
+        for kind, same in by_kind.items():
+            if len(same) > 1:
+                flat.difference_update(same)
+                flat.add(self._merged(op, kind, sorted(same)))
+        flat.discard(unit)
+        if zero in flat:
             return zero
         if len(flat) <= 1:
             return flat.pop() if flat else unit
         return self.intern((op, tuple(sorted(flat))))
 
-    def _complement(self, p: int) -> int | None:
-        key = self.keys[p]
-        return self.ids.get(("lit", key[1], not key[2])) if key[0] == "lit" else None
+    def _merged(self, op: str, kind: str, same: list[int]) -> int:
+        if kind == "bool":
+            nodes = [self.keys[p][1] for p in same]
+            return self.boolean(self.bdd.conjoin(nodes) if op == "&" else self.bdd.disjoin(nodes))
+        return self.unary(kind, self.junction(op, tuple(self.keys[p][1] for p in same)))
+
+    def _bottom_up(self, t: int, memo: dict, deps, compute):
+        """``memo[t]`` for term ``t``, computing first (without recursion) the
+        terms ``deps`` says it needs."""
+        known = memo.get(t)
+        if known is not None:
+            return known
+        stack = [(t, False)]
+        while stack:
+            u, ready = stack.pop()
+            if u in memo:
+                continue
+            if ready:
+                memo[u] = compute(u)
+            else:
+                stack.append((u, True))
+                stack += ((d, False) for d in deps(u) if d not in memo)
+        return memo[t]
 
     # -- residuals ---------------------------------------------------------
 
     def residual(self, t: int) -> Residual:
         """The residual (DNF over elements) of term ``t``."""
-        r = self._residual_of.get(t)
-        if r is None:
-            key = self.keys[t]
-            if key[0] == "const":
-                r = RES_TRUE if key[1] else RES_FALSE
-            elif key[0] in ("&", "|"):
-                combine = _res_and if key[0] == "&" else _res_or
-                r = RES_TRUE if key[0] == "&" else RES_FALSE
-                for part in key[1]:
-                    r = combine(r, self.residual(part))
-            else:
-                r = frozenset({frozenset({t})})
-            self._residual_of[t] = r
-        return r
+        return self._bottom_up(t, self._residual_of, self._junction_parts, self._residual_from_parts)
+
+    def _junction_parts(self, t: int) -> tuple[int, ...]:
+        key = self.keys[t]
+        return key[1] if key[0] in ("&", "|") else ()
+
+    def _residual_from_parts(self, t: int) -> Residual:
+        key = self.keys[t]
+        if key[0] == "const":
+            return RES_TRUE if key[1] else RES_FALSE
+        if key[0] in ("&", "|"):
+            parts = [self._residual_of[part] for part in key[1]]
+            return (
+                fold_balanced(parts, _res_and, RES_TRUE) if key[0] == "&" else fold_balanced(parts, _res_or, RES_FALSE)
+            )
+        return frozenset({frozenset({t})})
 
     def obligation(self, t: int) -> Residual:
         """The residual of "term ``t`` holds from the next letter on" (a letter must come)."""
@@ -271,10 +328,17 @@ class _Progression:
             return True
         if k2[0] == "|" and any(self.term_implies(t1, c) for c in k2[1]):
             return True
+        if k1[0] == k2[0] == "bool":
+            return self.bdd.apply_and(k1[1], self.bdd.apply_not(k2[1])) == FALSE
         if k2[0] == "F":
-            if k1[0] == "lit":
+            if k1[0] == "bool":
                 return self.term_implies(t1, k2[1])
             return any(self.term_implies(g, k2[1]) or self.term_implies(g, t2) for g in self._eventually(t1))
+        if k2[0] == "U":
+            # g implies f U g; and f U g implies f' U g' when f implies f' and g implies g'
+            if self.term_implies(t1, k2[2]):
+                return True
+            return k1[0] == "U" and self.term_implies(k1[1], k2[1]) and self.term_implies(k1[2], k2[2])
         return k1[0] == k2[0] == "X" and self.term_implies(k1[1], k2[1])
 
     def _eventually(self, t: int) -> tuple[int, ...]:
@@ -286,27 +350,28 @@ class _Progression:
 
     def partition(self, t: int) -> Partition:
         """The letters sending term ``t`` to each successor residual."""
-        p = self._term_partitions.get(t)
-        if p is None:
-            p = self._term_partitions[t] = self._partition_of(t)
-        return p
+        return self._bottom_up(t, self._term_partitions, self._partition_needs, self._partition_of)
+
+    def _partition_needs(self, t: int) -> tuple[int, ...]:
+        key = self.keys[t]
+        if key[0] in ("&", "|"):
+            return key[1]
+        return {"F": key[1:2], "U": key[1:3], "M": key[1:3]}.get(key[0], ())
 
     def _partition_of(self, t: int) -> Partition:
         key = self.keys[t]
         kind = key[0]
         if kind == "const":
             return {RES_TRUE: TRUE} if key[1] else {}
-        if kind == "lit":
-            return {RES_TRUE: self.bdd.literal(key[1], key[2])}
+        if kind == "bool":
+            return {RES_TRUE: key[1]}
         if kind == "X":
             return {self.obligation(key[1]): TRUE}
         if kind in ("&", "|"):
-            combine = self.and_partitions if kind == "&" else self.or_partitions
             parts = [self.partition(c) for c in key[1]]
-            result = parts[0]
-            for p in parts[1:]:
-                result = combine(result, p)
-            return result
+            if kind == "&":
+                return fold_balanced(parts, self.and_partitions, {RES_TRUE: TRUE})
+            return fold_balanced(parts, self.or_partitions, {})
         stay = {self.residual(t): TRUE}
         if kind == "F":
             return self.or_partitions(self.partition(key[1]), stay)
@@ -331,12 +396,14 @@ class _Progression:
 
     def _pair(self, p: Partition, q: Partition, combine) -> Partition:
         out: Partition = {}
-        and_, or_ = self.bdd.apply_and, self.bdd.apply_or
+        and_, or_, simplified = self.bdd.apply_and, self.bdd.apply_or, self.simplified
         for r1, g1 in p.items():
             for r2, g2 in q.items():
                 g = and_(g1, g2)
                 if g != FALSE:
-                    r = combine(r1, r2)
+                    # simplified at once: unsimplified cells (F b | F (a & F b), nested
+                    # untils) would multiply through the pairings
+                    r = simplified(combine(r1, r2))
                     if r:
                         out[r] = or_(out[r], g) if r in out else g
         return out
@@ -348,12 +415,24 @@ class _Progression:
         return out
 
     def conjunction(self, elements: tuple[int, ...]) -> Partition:
-        if not elements:
-            return {RES_TRUE: TRUE}
-        p = self._conj_partitions.get(elements)
-        if p is None:
-            p = self.and_partitions(self.partition(elements[0]), self.conjunction(elements[1:]))
-            self._conj_partitions[elements] = p
+        """The partition of a conjunction of elements, built from the right:
+        residuals share tails, so every suffix is remembered (up to a length;
+        longer conjunctions are combined pairwise)."""
+        memo = self._conj_partitions
+        p = memo.get(elements)
+        if p is not None:
+            return p
+        if len(elements) > _REMEMBERED_SUFFIX:
+            p = memo[elements] = fold_balanced(
+                [self.partition(e) for e in elements], self.and_partitions, {RES_TRUE: TRUE}
+            )
+            return p
+        start = len(elements)
+        while start > 0 and elements[start - 1 :] in memo:
+            start -= 1
+        p = memo[elements[start:]] if start < len(elements) else {RES_TRUE: TRUE}
+        for i in range(start - 1, -1, -1):
+            p = memo[elements[i:]] = self.and_partitions(self.partition(elements[i]), p)
         return p
 
     # -- exploration -------------------------------------------------------
@@ -377,30 +456,53 @@ class _Progression:
         return dfa.minimise()
 
     def residual_text(self, residual: Residual) -> str:
-        """The residual in Spot syntax; ``accepted`` for the accepting one."""
+        """The residual in Spot syntax; ``accepted`` for the accepting one.
+        Names are for reading: one longer than :data:`NAME_LIMIT` is cut with ``…``."""
         if residual == RES_TRUE:
             return "accepted"
         terms = []
         for conj in sorted(residual, key=sorted):
-            texts = [self.term_text(e, nested=len(conj) > 1 or len(residual) > 1) for e in sorted(conj)]
-            terms.append(" & ".join(texts) or "true")
-        return " | ".join(terms)
+            nested = len(conj) > 1 or len(residual) > 1
+            terms.append(" & ".join(self.term_text(e, nested) for e in sorted(conj)) or "true")
+        return _cut(" | ".join(terms))
 
     def term_text(self, t: int, nested: bool = False) -> str:
         """Spot syntax for term ``t`` (parenthesised if ``nested`` and binary)."""
+        text = self._bottom_up(t, self._texts, self._text_needs, self._text_of)
+        binary = self.keys[t][0] in ("&", "|", "U", "M") or self.keys[t][0] == "bool" and " " in text
+        return f"({text})" if nested and binary else text
+
+    def _text_needs(self, t: int) -> tuple[int, ...]:
+        key = self.keys[t]
+        if key[0] in ("&", "|"):
+            return key[1]
+        return key[1:] if key[0] in ("X", "F", "U", "M") else ()
+
+    def _text_of(self, t: int) -> str:
         key = self.keys[t]
         kind = key[0]
         if kind == "const":
             return "true" if key[1] else "false"
-        if kind == "lit":
-            return key[1] if key[2] else "!" + key[1]
+        if kind == "bool":
+            try:
+                return _cut(
+                    " | ".join(" & ".join(self._literal_text(lit) for lit in c) for c in self.bdd.cover(key[1], 64))
+                )
+            except GuardTooLargeError:
+                return f"<a Boolean function of {len(self.bdd.support(key[1]))} propositions>"
         if kind in ("X", "F"):
-            text = f"{kind} {self.term_text(key[1], nested=True)}"
-        elif kind in ("&", "|"):
-            text = f" {kind} ".join(self.term_text(c, nested=True) for c in key[1])
-        else:
-            text = f"{self.term_text(key[1], True)} {kind} {self.term_text(key[2], True)}"
-        return f"({text})" if nested and kind in ("&", "|", "U", "M") else text
+            return _cut(f"{kind} {self.term_text(key[1], nested=True)}")
+        if kind in ("&", "|"):
+            return _cut(f" {kind} ".join(self.term_text(c, nested=True) for c in key[1]))
+        return _cut(f"{self.term_text(key[1], True)} {kind} {self.term_text(key[2], True)}")
+
+    def _literal_text(self, literal: int) -> str:
+        name = self.bdd.names[literal // 2]
+        return "!" + name if literal % 2 else name
+
+
+def _cut(text: str) -> str:
+    return text if len(text) <= NAME_LIMIT else text[: NAME_LIMIT - 1] + "…"
 
 
 def _res_and(r1: Residual, r2: Residual) -> Residual:
