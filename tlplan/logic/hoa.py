@@ -125,16 +125,25 @@ def _tokenize(text: str) -> list[_Tok]:
 def dfa_from_hoa(text: str) -> DFA:
     """Read the first automaton of a HOA file as a minimal trimmed DFA.
 
-    Accepts Spot's output: state- or transition-based Büchi marks, labels
-    with ``t``, ``f``, ``!``, ``&``, ``|``, parentheses and ``@aliases``.
+    Accepts Spot's and Owl's output: state- or transition-based Büchi
+    marks, labels with ``t``, ``f``, ``!``, ``&``, ``|``, parentheses and
+    ``@aliases``; nondeterministic automata and several ``Start:`` states,
+    determinised by subset construction (then trimmed and minimised).
 
     Raises
     ------
     AutomatonError
-        For malformed HOA (with its line number) or an automaton that is not
-        a deterministic, explicitly labelled Büchi automaton.
+        For malformed HOA (with its line number), or what tlplan cannot
+        read as a finite-word automaton: acceptance other than Büchi (or
+        ``0 f``), an ``acc-name`` that contradicts ``Acceptance``,
+        alternation, state labels, implicit labels.
     """
     return _HoaReader(_tokenize(text)).read()
+
+
+# acc-name values and the Acceptance: each stands for, as far as tlplan reads them.
+_ACCEPTANCE = {"Buchi": ("1", "Inf(0)"), "none": ("0", "f")}
+MAX_SUBSETS = 1_000_000  # states the subset construction may build
 
 
 class _HoaReader(TokenCursor[_Tok]):
@@ -144,6 +153,8 @@ class _HoaReader(TokenCursor[_Tok]):
         self.ap: list[str] = []
         self.aliases: dict[str, int] = {}
         self.n_states: int | None = None
+        self.acc_name: tuple[_Tok, str] | None = None
+        self.acceptance: tuple[_Tok, str, str] | None = None
 
     # -- token helpers -----------------------------------------------------
 
@@ -174,19 +185,17 @@ class _HoaReader(TokenCursor[_Tok]):
         version = self.expect("ident")
         if version.text != "v1":
             raise self.error(f"unsupported HOA version {version.text!r}", first)
-        start = self.header()
+        starts = self.header()
         self.expect("marker", "--BODY--")
-        return self.body(start)
+        return self.body(starts)
 
-    def header(self) -> int:
+    def header(self) -> list[int]:
         starts = []
         while self.peek.kind == "header":
             tok = self.advance()
             if tok.text == "States:":
                 self.n_states = self.integer()
             elif tok.text == "Start:":
-                if starts:
-                    raise self.error("more than one Start: state (deterministic automata only)", tok)
                 starts.append(self.state_number())
                 if self.peek.text == "&":
                     raise self.error("alternating automata (conjunctive Start:) are not supported")
@@ -196,16 +205,22 @@ class _HoaReader(TokenCursor[_Tok]):
                 name = self.expect("alias").text
                 self.aliases[name] = self.label()
             elif tok.text == "Acceptance:":
-                self.read_acceptance(tok)
+                self.acceptance = (tok, self.advance().text, "".join(t.text for t in self.values()))
+            elif tok.text == "acc-name:":
+                self.acc_name = (tok, " ".join(t.text for t in self.values()))
             else:
-                self.skip_values()
+                self.values()
         if not starts:
             raise self.error("missing Start: state")
-        return starts[0]
+        self.check_acceptance()
+        return starts
 
-    def skip_values(self) -> None:
+    def values(self) -> list[_Tok]:
+        """The tokens up to the next header or marker."""
+        out = []
         while self.peek.kind not in ("header", "marker", "eof"):
-            self.advance()
+            out.append(self.advance())
+        return out
 
     def read_ap(self) -> None:
         count = self.integer()
@@ -214,37 +229,69 @@ class _HoaReader(TokenCursor[_Tok]):
             self.ap.append(re.sub(r"\\(.)", r"\1", name))
             self.bdd.declare(self.ap[-1])
 
-    def read_acceptance(self, tok: _Tok) -> None:
-        count = self.advance()
-        cond = []
-        while self.peek.kind not in ("header", "marker", "eof"):
-            cond.append(self.advance().text)
-        if count.text != "1" or "".join(cond) != "Inf(0)":
+    def check_acceptance(self) -> None:
+        """Büchi (``1 Inf(0)``: a mark means "the word may end here") or
+        nothing accepted (``0 f``); ``acc-name``, when given, must agree."""
+        if self.acceptance is None:
+            raise self.error("missing Acceptance: (tlplan reads Büchi, 'Acceptance: 1 Inf(0)')")
+        tok, count, cond = self.acceptance
+        if (count, cond) not in _ACCEPTANCE.values():
             raise self.error(
-                f"unsupported acceptance {count.text} {''.join(cond)!r}: expected Büchi, 'Acceptance: 1 Inf(0)'",
+                f"unsupported acceptance {count} {cond!r}: tlplan reads finite-word automata as Büchi, "
+                "'Acceptance: 1 Inf(0)' (a mark means the word may end there), or '0 f' (nothing accepted)",
                 tok,
             )
+        if self.acc_name is not None:
+            name_tok, name = self.acc_name
+            if _ACCEPTANCE.get(name) != (count, cond):
+                raise self.error(f"acc-name: {name} does not match Acceptance: {count} {cond}", name_tok)
+        self.buchi = cond == "Inf(0)"
 
     # -- labels ------------------------------------------------------------
 
     def label(self) -> int:
-        return self._fold("|", self.conjunction, self.bdd.apply_or)
+        """A label expression as a BDD: ``!`` over ``&`` over ``|``, operator
+        precedence on explicit stacks (no recursion however deep the nesting)."""
+        operands: list[int] = []
+        operators: list[_Tok] = []
+        binding = {"|": 1, "&": 2, "!": 3}
+        want_operand = True
+        while True:
+            tok = self.peek
+            if want_operand:
+                self.advance()
+                if tok.text in ("!", "("):
+                    operators.append(tok)
+                    continue
+                operands.append(self.atom(tok))
+                want_operand = False
+            elif tok.text in ("&", "|"):
+                self.advance()
+                while operators and operators[-1].text != "(" and binding[operators[-1].text] >= binding[tok.text]:
+                    self.apply(operators.pop(), operands)
+                operators.append(tok)
+                want_operand = True
+            elif tok.text == ")" and any(o.text == "(" for o in operators):
+                self.advance()
+                while operators[-1].text != "(":
+                    self.apply(operators.pop(), operands)
+                operators.pop()
+            else:
+                break
+        while operators:
+            if operators[-1].text == "(":
+                raise self.error(f"expected ), found {self.peek.text or 'end of file'!r}")
+            self.apply(operators.pop(), operands)
+        return operands[0]
 
-    def conjunction(self) -> int:
-        return self._fold("&", self.negation, self.bdd.apply_and)
+    def apply(self, op: _Tok, operands: list[int]) -> None:
+        if op.text == "!":
+            operands.append(self.bdd.apply_not(operands.pop()))
+        else:
+            right, left = operands.pop(), operands.pop()
+            operands.append((self.bdd.apply_and if op.text == "&" else self.bdd.apply_or)(left, right))
 
-    def _fold(self, op: str, operand, combine) -> int:
-        u = operand()
-        while self.peek.text == op:
-            self.advance()
-            u = combine(u, operand())
-        return u
-
-    def negation(self) -> int:
-        if self.peek.text == "!":
-            self.advance()
-            return self.bdd.apply_not(self.negation())
-        tok = self.advance()
+    def atom(self, tok: _Tok) -> int:
         if tok.kind == "int":
             i = int(tok.text)
             if i >= len(self.ap):
@@ -254,15 +301,11 @@ class _HoaReader(TokenCursor[_Tok]):
             return TRUE if tok.text == "t" else FALSE
         if tok.kind == "alias" and tok.text in self.aliases:
             return self.aliases[tok.text]
-        if tok.text == "(":
-            u = self.label()
-            self.expect("punct", ")")
-            return u
         raise self.error(f"bad label: unexpected {tok.text or 'end of file'!r}", tok)
 
     # -- body --------------------------------------------------------------
 
-    def body(self, start: int) -> DFA:
+    def body(self, starts: list[int]) -> DFA:
         edges: list[tuple[int, int, int, bool]] = []  # (src, guard, dst, marked)
         marked_states: set[int] = set()
         names: dict[int, str] = {}
@@ -284,7 +327,10 @@ class _HoaReader(TokenCursor[_Tok]):
             if self.peek.kind == "int":
                 raise self.error("implicit labels are not supported (write [label] before each successor)")
         self.expect("marker", "--END--")
-        return _as_dfa(self, start, edges, marked_states, names)
+        if not self.buchi:  # '0 f': no word is accepted, whatever the marks say
+            edges = [(src, g, d, False) for src, g, d, _ in edges]
+            marked_states = set()
+        return _determinised(self, starts, edges, marked_states, names)
 
     def marks(self) -> bool:
         """Read an optional ``{...}`` acceptance-set list; True if it holds set 0."""
@@ -295,8 +341,9 @@ class _HoaReader(TokenCursor[_Tok]):
         while self.peek.kind == "int":
             sets.append(self.integer())
         self.expect("punct", "}")
-        if any(m != 0 for m in sets):
-            raise self.error(f"acceptance set {max(sets)} is not declared (Büchi has set 0 only)", opening)
+        if any(m != 0 for m in sets) or sets and not self.buchi:
+            declared = "Büchi has set 0 only" if self.buchi else "'0 f' has none"
+            raise self.error(f"acceptance set {max(sets)} is not declared ({declared})", opening)
         return bool(sets)
 
     def edge(self, src: int) -> tuple[int, int, int, bool]:
@@ -309,23 +356,63 @@ class _HoaReader(TokenCursor[_Tok]):
         return src, guard, dst, self.marks()
 
 
-def _as_dfa(reader: _HoaReader, start, edges, marked_states, names) -> DFA:
-    """The DFA of "some prefix ends at a mark" (see the module's convention)."""
-    states = {start} | {e[0] for e in edges} | {e[2] for e in edges}
-    n = reader.n_states if reader.n_states is not None else max(states) + 1
-    sink = n  # the absorbing accepting state every accepted prefix leads to
-    transitions = [(s, g, sink if marked or d in marked_states else d) for s, g, d, marked in edges]
-    transitions.append((sink, TRUE, sink))
-    state_names = [names.get(s, str(s)) for s in range(n)] + ["accepted"]
-    dfa = DFA(
-        tuple(reader.ap),
-        reader.bdd,
-        n + 1,
-        sink if start in marked_states else start,
-        frozenset({sink}),
-        transitions,
-        state_names,
-    )
-    if not dfa.is_deterministic():
-        raise AutomatonError("HOA: the automaton is not deterministic (overlapping guards out of a state)")
-    return dfa.minimise()
+def _determinised(reader: _HoaReader, starts, edges, marked_states, names) -> DFA:
+    """The minimal DFA of "some prefix ends at a mark" (the module's convention).
+
+    Edges into marked states and marked edges lead to one accepting sink
+    with a ``true`` self-loop; the subset construction then runs on sets of
+    states, a set holding the sink being the accepting sink itself.  Each
+    set's successors are found symbolically: its edges split the letters
+    into cells, each cell the set of states its letters lead to.
+    """
+    bdd = reader.bdd
+    sink = -1
+    out: dict[int, list[tuple[int, int]]] = {}
+    for s, g, d, marked in edges:
+        if g != FALSE:
+            out.setdefault(s, []).append((g, sink if marked or d in marked_states else d))
+    accept = frozenset({sink})
+    initial = accept if marked_states.intersection(starts) else frozenset(starts)
+    number = {initial: 0}
+    order = [initial]
+    transitions = []
+    for subset in order:  # grows while iterating: breadth-first
+        if subset == accept:
+            transitions.append((number[subset], TRUE, number[subset]))
+            continue
+        for dsts, guard in _successor_cells(bdd, [e for s in sorted(subset) for e in out.get(s, ())]).items():
+            target = accept if sink in dsts else dsts
+            if target not in number:
+                if len(order) >= MAX_SUBSETS:
+                    raise AutomatonError(f"HOA: determinising needs more than {MAX_SUBSETS} states")
+                number[target] = len(order)
+                order.append(target)
+            transitions.append((number[subset], guard, number[target]))
+    state_names = [_subset_name(subset, names) for subset in order]
+    accepting = frozenset({number[accept]} if accept in number else ())
+    return DFA(tuple(reader.ap), bdd, len(order), 0, accepting, transitions, state_names).minimise()
+
+
+def _successor_cells(bdd: BDD, edges: list[tuple[int, int]]) -> dict[frozenset, int]:
+    """``{set of destinations: letters leading there}`` for edges leaving one set
+    of states; the letters leading nowhere are left out."""
+    cells: dict[frozenset, int] = {frozenset(): TRUE}
+    for guard, dst in edges:
+        split: dict[frozenset, int] = {}
+        for dsts, letters in cells.items():
+            for target, part in (
+                (dsts | {dst}, bdd.apply_and(letters, guard)),
+                (dsts, bdd.apply_and(letters, bdd.apply_not(guard))),
+            ):
+                if part != FALSE:
+                    split[target] = bdd.apply_or(split[target], part) if target in split else part
+        cells = split
+    cells.pop(frozenset(), None)
+    return cells
+
+
+def _subset_name(subset: frozenset, names: dict[int, str]) -> str:
+    if -1 in subset:
+        return "accepted"
+    shown = [names.get(s, str(s)) for s in sorted(subset)]
+    return shown[0] if len(shown) == 1 else "{" + ", ".join(shown) + "}"
