@@ -73,7 +73,11 @@ def time_batch(campaign: Path, workers: int, cache_dir: Path, label: str) -> Tim
     return Timed(label, wall, rows, (before, os.getloadavg()[0]))
 
 
-def time_solves(cells: list[tuple], cache_dir: Path, time_limit: float, label: str) -> Timed:
+#: ``(problem, heuristic, gamma, lambda)`` of one ``tlplan solve``.
+SolveCell = tuple[Path, str, float | None, float | None]
+
+
+def time_solves(cells: list[SolveCell], cache_dir: Path, time_limit: float, label: str) -> Timed:
     """One ``tlplan solve`` process per ``(problem, heuristic, gamma, lambda)``, one after another."""
     before, rows = os.getloadavg()[0], []
     t0 = time.perf_counter()
@@ -105,7 +109,7 @@ def run_batch_bench(
     campaign = write_campaign(
         workdir / "campaign-workloads.yaml", list(problems.values()), "paper", time_limit, gammas=CAMPAIGN_GAMMAS
     )
-    cells = [(p, "paper", g, None) for p in problems.values() for g in CAMPAIGN_GAMMAS]
+    cells: list[SolveCell] = [(p, "paper", g, None) for p in problems.values() for g in CAMPAIGN_GAMMAS]
     workloads = []
     for workers in (0, 1, 2):
         progress(f"workloads campaign, --workers {workers}")

@@ -16,15 +16,19 @@ import socket
 import time
 from collections import OrderedDict
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from tlplan.batch.campaign import Cell
 from tlplan.errors import TlplanError
 from tlplan.report.rows import COLUMNS
 
+if TYPE_CHECKING:  # the planner imports the search layer; a worker imports it on its first cell
+    from tlplan.planner import Planning
+
 #: Built problems a worker keeps (least recently used dropped first).
 MAX_PLANNINGS = 4
 
-_plannings: OrderedDict[tuple, object] = OrderedDict()
+_plannings: OrderedDict[tuple, tuple[Planning, tuple]] = OrderedDict()
 _warm_engines: set[str] = set()
 
 
@@ -77,16 +81,18 @@ def _search(cell: Cell, cache_dir: str | None) -> dict:
     }
 
 
-def _planning(cell: Cell, cache_dir: str | None):
+def _planning(cell: Cell, cache_dir: str | None) -> tuple[Planning, float]:
     """The built problem of the cell's file and seed, with the cell's lambda; and the
     seconds this cell spent building it (0 when an earlier cell did)."""
     from tlplan.planner import build
     from tlplan.problem import load_problem, with_overrides
 
     key = (cell.path, cell.seed, cell.side, cache_dir)
-    planning, stamp = _plannings.get(key, (None, None))
+    kept = _plannings.get(key)
     load_s = 0.0
-    if planning is None or stamp != _stamp(planning.problem):
+    if kept is not None and kept[1] == _stamp(kept[0].problem):
+        planning = kept[0]
+    else:
         t0 = time.perf_counter()
         problem = load_problem(cell.path)
         if cell.seed is not None or cell.side is not None:
@@ -109,7 +115,7 @@ def _planning(cell: Cell, cache_dir: str | None):
 def _stamp(problem) -> tuple:
     """Modification times and sizes of the problem file and the files it names: a
     long-lived worker must not reuse a problem or map edited since it was built."""
-    stamps = []
+    stamps: list[tuple[int, int] | None] = []
     for file in (problem.path, *problem.files.values()):
         try:
             stat = Path(file).stat()

@@ -33,9 +33,11 @@ def sweep_cells(problem, gammas, engine: str) -> list[Cell]:
 
 def study_cells(problem, key: str, values: list[int], gamma: float, engine: str) -> list[Cell]:
     """h0 and the paper heuristic at ``gamma`` on each variant: ``key`` is ``seed`` or ``side``."""
-    return [
-        dataclasses.replace(cell, **{key: value}) for value in values for cell in sweep_cells(problem, [gamma], engine)
-    ]
+    return [_variant(cell, key, value) for value in values for cell in sweep_cells(problem, [gamma], engine)]
+
+
+def _variant(cell: Cell, key: str, value: int) -> Cell:
+    return dataclasses.replace(cell, seed=value) if key == "seed" else dataclasses.replace(cell, side=value)
 
 
 def sweep_rows(cells: list[Cell], rows_of: RowsOf, progress: Progress | None = None, variant: str | None = None):
@@ -54,13 +56,14 @@ def sweep_rows(cells: list[Cell], rows_of: RowsOf, progress: Progress | None = N
             raise TlplanError(row["error"])
         results[id(cell)] = row
         progress("h0" if cell.heuristic == "zero" else f"gamma={cell.gamma:g}")
-    out, reference = [], None
+    out: list[dict] = []
+    reference: dict | None = None
     for cell in cells:
         row = _sweep_row(results[id(cell)])
         if cell.heuristic == "zero":
             reference = row
             row["rel_error"] = 0.0 if row["cost"] is not None else None
-        elif reference["cost"] is None:
+        elif reference is None or reference["cost"] is None:
             continue
         else:
             row["rel_error"] = relative_error(row["cost"], reference["cost"])
