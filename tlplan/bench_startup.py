@@ -19,6 +19,7 @@ of ``docs/benchmarks.md``, replaced in place.
 from __future__ import annotations
 
 import os
+import resource
 import statistics
 import subprocess
 import sys
@@ -45,6 +46,7 @@ class Measured:
     engine: str = "auto"
     docs: list[dict] = field(default_factory=list)
     walls: list[float] = field(default_factory=list)
+    cpus: list[float] = field(default_factory=list)  # user + system seconds of each process
     load: tuple = ()
     error: str | None = None
 
@@ -86,14 +88,21 @@ def measure(
             home = Path(fresh) if start == "cold" else warm_home
             env = {**os.environ, "XDG_CACHE_HOME": str(home)}
             env.pop("NUMBA_CACHE_DIR", None)
+            cpu0 = _children_cpu()
             doc, wall, error = run_solve(problem, heuristic, engine, gamma, graph_cache, time_limit, env=env)
         if error:
             m.error = error
             break
         m.docs.append(doc)
         m.walls.append(wall)
+        m.cpus.append(_children_cpu() - cpu0)
     m.load = (before, os.getloadavg()[0])
     return m
+
+
+def _children_cpu() -> float:
+    usage = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return usage.ru_utime + usage.ru_stime
 
 
 def warm_up(home: Path) -> None:

@@ -214,7 +214,7 @@ def verify(problem_file, solution_file, cache_dir, quiet):
 @click.option("-q", "--quiet", is_flag=True, help="Nothing on stderr.")
 @user_errors
 def warmup(check, quiet):
-    """Compile the search kernel and the heuristic's Dijkstra into the cache, once.
+    """Compile the search kernel, the heuristic's Dijkstra and the DIMACS reader into the cache, once.
 
     Later runs, in any process, load them instead of compiling (10-20 s).  The
     cache is $XDG_CACHE_HOME/tlplan/numba (or $NUMBA_CACHE_DIR): bake it into a

@@ -59,7 +59,7 @@ def test_warmup_compiles_once_and_later_runs_do_not(tmp_path):
     assert code == 0, stderr
     assert "compiling the search kernel, once" in stderr and "Traceback" not in stderr
     parts = json.loads(stdout)["parts"]
-    assert set(parts) == {"kernel", "dijkstra"} and all(part["compiled"] for part in parts.values())
+    assert set(parts) == {"kernel", "dijkstra", "dimacs"} and all(part["compiled"] for part in parts.values())
 
     again = subprocess.run(
         [sys.executable, "-m", "tlplan.cli", "warmup", "--check", "-q"],

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import sys
+
 import numpy as np
 import pytest
 from hypothesis import given, settings
@@ -47,5 +49,9 @@ def _arcs(graph: Graph, u: int):
 @pytest.mark.parametrize("cached, expected", [(True, "compiled"), (False, "scipy")])
 def test_small_work_runs_in_python_large_on_compiled_code_or_scipy(monkeypatch, cached, expected):
     monkeypatch.setattr(jitcache, "is_cached", lambda part: cached)
+    monkeypatch.delitem(sys.modules, "numba", raising=False)  # as in a fresh process (restored after)
     assert distances.backend(1000, distances.PYTHON_MAX_WORK // 1000) == "python"
+    assert distances.backend(1000, distances.PYTHON_MAX_WORK // 1000 + 1) == "scipy"  # loading numba would not pay
+    assert distances.backend(1000, distances.COMPILED_MIN_WORK // 1000) == expected
+    monkeypatch.setitem(sys.modules, "numba", object())  # numba loaded already: no cost left to save
     assert distances.backend(1000, distances.PYTHON_MAX_WORK // 1000 + 1) == expected

@@ -7,6 +7,7 @@ about disk speed, ten times numpy's text readers.  Imported by
 
 from __future__ import annotations
 
+import numpy as np
 from numba import njit
 
 _NL, _CR, _SP, _TAB, _MINUS, _ZERO, _NINE = 10, 13, 32, 9, 45, 48, 57
@@ -68,3 +69,16 @@ def parse_rows(buf, start, tag, ids, values):
             i += 1
         r += 1
     return r
+
+
+def compile_scanner() -> bool:
+    """Compile both readers for the types the loader passes (or load them from numba's cache); whether compiled.
+
+    For ``tlplan warmup``: a read-only byte buffer (a memory map), int32 node ids, float64 values.
+    """
+    from tlplan.search.jitcache import compiled_now
+
+    buf = np.frombuffer(b"a 1 1 7\n", dtype=np.uint8)
+    count_lines(buf, 0)
+    parse_rows(buf, 0, int(buf[0]), np.empty((1, 2), dtype=np.int32), np.empty((1, 1)))
+    return compiled_now(count_lines, parse_rows)

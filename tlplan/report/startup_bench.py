@@ -6,6 +6,7 @@ import datetime
 import math
 import os
 import platform
+import statistics
 
 #: The targets of the first-run issue: wall seconds of supermarket, search seconds of a 378k workload.
 COLD_SUPERMARKET_S, WARM_SUPERMARKET_S, COLD_WORKLOAD_S = 1.0, 0.5, 1.5
@@ -15,10 +16,10 @@ def _fmt(value, spec: str) -> str:
     return "–" if value is None or (isinstance(value, float) and math.isnan(value)) else format(value, spec)
 
 
-def _wall(m) -> str:
-    if not m.walls:
+def _spread(values: list[float]) -> str:
+    if not values:
         return "–"
-    return f"{_fmt(sorted(m.walls)[len(m.walls) // 2], '.2f')} ({min(m.walls):.2f}–{max(m.walls):.2f})"
+    return f"{statistics.median(values):.2f} ({min(values):.2f}–{max(values):.2f})"
 
 
 def _load(m) -> str:
@@ -26,41 +27,50 @@ def _load(m) -> str:
 
 
 def _median_wall(m) -> float:
-    return sorted(m.walls)[len(m.walls) // 2] if m.walls else math.nan
+    return statistics.median(m.walls) if m.walls else math.nan
 
 
 def _same(a, b) -> bool:
     return a is not None and b is not None and abs(a - b) <= 1e-9 * max(1.0, abs(b))
 
 
+def _ratio(a, b) -> float:
+    return a / b if a is not None and b else math.nan
+
+
+def _range(values, spec: str = ".2f") -> str:
+    values = [v for v in values if v is not None and not math.isnan(v)]
+    return f"{min(values):{spec}}–{max(values):{spec}}" if values else "–"
+
+
 def startup_table(rows) -> list[str]:
     lines = [
         "| problem | JIT cache | engine that ran | J | expanded | runtime s | jit s | runtime + jit s | load s "
-        "| wall s, median (min–max) | load average |",
-        "|---|---|---|---|---|---|---|---|---|---|---|",
+        "| wall s, median (min–max) | CPU s, median (min–max) | load average |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for m in rows:
         lines.append(
             f"| {m.problem} | {m.start} | {m.error or m.engines} | {_fmt(m.cost, '.2f')} "
             f"| {_fmt(m.median('expanded'), ',.0f')} | {_fmt(m.median('runtime_s'), '.3f')} "
             f"| {_fmt(m.median('jit_s'), '.3f')} | {_fmt(m.startup_s(), '.3f')} | {_fmt(m.median('load_s'), '.2f')} "
-            f"| {_wall(m)} | {_load(m)} |"
+            f"| {_spread(m.walls)} | {_spread(m.cpus)} | {_load(m)} |"
         )
     return lines
 
 
 def compiled_table(pairs) -> list[str]:
     lines = [
-        "| workload | heuristic | J (auto / kernel) | expanded | auto: engine, runtime s | kernel: runtime s "
-        "| auto / kernel |",
+        "| workload | heuristic | J (auto / kernel) | expanded | auto: engine, runtime s, jit s "
+        "| kernel: runtime s, jit s | auto / kernel (runtime + jit) |",
         "|---|---|---|---|---|---|---|",
     ]
     for auto, kernel in pairs:
-        ratio = (auto.median("runtime_s") or math.nan) / (kernel.median("runtime_s") or math.nan)
         lines.append(
             f"| {auto.problem} | {auto.heuristic} | {_fmt(auto.cost, '.2f')} / {_fmt(kernel.cost, '.2f')} "
-            f"| {_fmt(auto.median('expanded'), ',.0f')} | {auto.engines}, {_fmt(auto.median('runtime_s'), '.3f')} "
-            f"| {_fmt(kernel.median('runtime_s'), '.3f')} | {_fmt(ratio, '.2f')} |"
+            f"| {_fmt(auto.median('expanded'), ',.0f')} | {auto.engines}, {_fmt(auto.median('runtime_s'), '.3f')}, "
+            f"{_fmt(auto.median('jit_s'), '.3f')} | {_fmt(kernel.median('runtime_s'), '.3f')}, "
+            f"{_fmt(kernel.median('jit_s'), '.3f')} | {_fmt(_ratio(auto.startup_s(), kernel.startup_s()), '.2f')} |"
         )
     return lines
 
@@ -89,23 +99,22 @@ def targets_table(rows, baselines, pairs) -> list[str]:
         f"max {worst:.3f} s; J = h0's on {len(same)}/{len(names)}",
         worst <= COLD_WORKLOAD_S and len(same) == len(names),
     )
-    ratios = [
-        (by[(n, "warm")].median("runtime_s") or math.nan) / (baselines[n]["kernel"].median("runtime_s") or math.nan)
-        for n in names
-        if (n, "warm") in by
-    ]
-    warm = [by[(n, "warm")].median("runtime_s") or math.nan for n in names if (n, "warm") in by]
+    warm = [(by[(n, "warm")], baselines[n]["kernel"]) for n in names if (n, "warm") in by]
+    waits = [_ratio(m.startup_s(), k.startup_s()) for m, k in warm]
+    runtimes = [_ratio(m.median("runtime_s"), k.median("runtime_s")) for m, k in warm]
     row(
-        "warm default on the 378k workloads: no regression against the kernel (the previous default)",
-        f"runtime_s {min(warm, default=math.nan):.3f}–{max(warm, default=math.nan):.3f} s; "
-        f"default / kernel {min(ratios, default=math.nan):.2f}–{max(ratios, default=math.nan):.2f}",
-        bool(ratios) and max(ratios) <= 1.2,
+        "warm default on the 378k workloads: no regression against the kernel (the previous default):"
+        " runtime_s + jit_s, what a run waits for",
+        f"default / kernel {_range(waits)} (runtime_s alone: {_range(runtimes)}; default runtime_s "
+        f"{_range([m.median('runtime_s') for m, _ in warm], '.3f')} s)",
+        bool(waits) and max(waits) <= 1.1,
     )
-    speed = [(a.median("runtime_s") or math.nan) / (k.median("runtime_s") or math.nan) for a, k in pairs]
+    speed = [_ratio(a.startup_s(), k.startup_s()) for a, k in pairs]
     row(
-        "zero and paper heuristics keep the compiled speed once warm (auto / kernel runtime_s)",
-        f"{min(speed, default=math.nan):.2f}–{max(speed, default=math.nan):.2f}",
-        bool(speed) and max(speed) <= 1.2,
+        "zero and paper heuristics keep the compiled speed once warm: auto / kernel, runtime_s + jit_s",
+        f"{_range(speed)} (runtime_s alone: "
+        f"{_range([_ratio(a.median('runtime_s'), k.median('runtime_s')) for a, k in pairs])})",
+        bool(speed) and max(speed) <= 1.1,
     )
     return out
 
@@ -121,8 +130,9 @@ def section(rows, baselines, pairs, command: str, runs: int, minutes: float) -> 
         " (nothing compiled, as in a fresh CI container; the 378k graph already converted in the bench's graph cache,"
         " so `load s` is the `.npz` load); **warm**: the JIT cache filled by `tlplan warmup`. "
         f"{runs} runs each: medians (J must be the same in every run). `runtime s` is precompute + search,"
-        " `jit s` loading or compiling numba code; the load average (1 min, before → after) says how busy the shared"
-        " machine was.",
+        " `jit s` loading or compiling numba code; `CPU s` the process's user + system time, which a busy machine"
+        " inflates far less than wall time; the load average (1 min, before → after) says how busy the shared"
+        " machine (2 cores) was.",
         "",
         "### Targets",
         "",
@@ -134,11 +144,11 @@ def section(rows, baselines, pairs, command: str, runs: int, minutes: float) -> 
         "",
         "J of h0 and runtime of the kernel with the admissible heuristic (the previous default), warm, one run each:",
         "",
-        "| workload | h0 J | h0 expanded | kernel + admissible: runtime s |",
-        "|---|---|---|---|",
+        "| workload | h0 J | h0 expanded | kernel + admissible: runtime s | jit s |",
+        "|---|---|---|---|---|",
         *[
             f"| {n} | {_fmt(b['h0'].cost, '.2f')} | {_fmt(b['h0'].median('expanded'), ',.0f')} "
-            f"| {_fmt(b['kernel'].median('runtime_s'), '.3f')} |"
+            f"| {_fmt(b['kernel'].median('runtime_s'), '.3f')} | {_fmt(b['kernel'].median('jit_s'), '.3f')} |"
             for n, b in baselines.items()
         ],
         "",

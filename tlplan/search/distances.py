@@ -9,9 +9,11 @@ the work, ``arcs x sources``, and on what is already compiled:
 * ``python`` (``heapq``) up to :data:`PYTHON_MAX_WORK`: a small grid's
   heuristic costs milliseconds and imports neither scipy nor numba;
 * ``compiled`` (:mod:`tlplan.search.dijkstra_kernel`) once numba's cache holds
-  it (``tlplan warmup``): it runs without the GIL, one target per core;
+  it (``tlplan warmup``) and the work pays for loading numba and it (about
+  0.45 s; :data:`COMPILED_MIN_WORK`), or numba is loaded already: it runs
+  without the GIL, one target per core;
 * ``scipy`` (``scipy.sparse.csgraph.dijkstra`` with ``min_only``) otherwise: no
-  compile, about 60 ms per target on a 378,040-node graph.
+  compile, about 60 ms per target on a 378,040-node graph (1.1 million arcs).
 
 :func:`backend` says which, so a caller can load the compiled one before its clock
 starts (:func:`tlplan.search.jitcache.compile_part`) and report the choice.
@@ -21,6 +23,7 @@ from __future__ import annotations
 
 import heapq
 import os
+import sys
 from dataclasses import dataclass
 
 import numpy as np
@@ -30,6 +33,9 @@ from tlplan.search import jitcache
 
 #: Up to this many arc relaxations (arcs x sources) plain Python is faster than importing scipy.
 PYTHON_MAX_WORK = 100_000
+#: From this many, the compiled Dijkstra on two cores (~27 ns an arc) saves what loading numba
+#: costs (~0.45 s) against scipy (~53 ns an arc, 0.14 s to import): some ten targets on 378k nodes.
+COMPILED_MIN_WORK = 12_000_000
 BACKENDS = ("python", "compiled", "scipy")
 
 
@@ -71,9 +77,12 @@ def arcs_graph(n: int, tails: np.ndarray, heads: np.ndarray, lengths: np.ndarray
 
 def backend(n_arcs: int, n_searches: int) -> str:
     """The implementation for ``n_searches`` Dijkstras on a graph of ``n_arcs`` arcs."""
-    if n_arcs * n_searches <= PYTHON_MAX_WORK:
+    work = n_arcs * n_searches
+    if work <= PYTHON_MAX_WORK:
         return "python"
-    return "compiled" if jitcache.is_cached("dijkstra") else "scipy"
+    if (work >= COMPILED_MIN_WORK or "numba" in sys.modules) and jitcache.is_cached("dijkstra"):
+        return "compiled"
+    return "scipy"
 
 
 def nearest_to_each(graph: Graph, source_sets: list, how: str | None = None, reverse: bool = False) -> np.ndarray:

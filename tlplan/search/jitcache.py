@@ -2,7 +2,8 @@
 
 Nothing here imports numba until something is compiled: the compiled modules
 (:mod:`~tlplan.search.heap`, :mod:`~tlplan.search.kernel`,
-:mod:`~tlplan.search.dijkstra_kernel`) decorate with :func:`njit`, which points
+:mod:`~tlplan.search.dijkstra_kernel`; :mod:`tlplan.env.dimacs_lines` sets the
+cache with :func:`configure` itself) decorate with :func:`njit`, which points
 numba's cache at ours (:func:`configure`) before numba loads -- numba reads
 ``NUMBA_CACHE_DIR`` once, and without it writes next to the sources, which
 fails for a read-only install.
@@ -35,9 +36,10 @@ from pathlib import Path
 PARTS = {
     "kernel": ("tlplan.search.kernel", "compile_kernel", "the search kernel", 15),
     "dijkstra": ("tlplan.search.dijkstra_kernel", "compile_dijkstra", "the heuristic's Dijkstra", 2),
+    "dimacs": ("tlplan.env.dimacs_lines", "compile_scanner", "the DIMACS reader", 3),
 }
-#: Sources of compiled code (numba keys its cache on the source file's time and size).
-SOURCES = ("heap.py", "kernel.py", "dijkstra_kernel.py")
+#: Sources of compiled code, in the tlplan package (numba keys its cache on a source file's time and size).
+SOURCES = ("search/heap.py", "search/kernel.py", "search/dijkstra_kernel.py", "env/dimacs_lines.py")
 
 
 def numba_cache_dir() -> Path:
@@ -75,7 +77,7 @@ def fingerprint() -> str:
     """What numba's cache of our code depends on, as one digest."""
     from importlib.metadata import PackageNotFoundError, version
 
-    here = Path(__file__).resolve().parent
+    package = Path(__file__).resolve().parent.parent
     facts = [sys.version, platform.machine(), _cpu_model()]
     try:
         facts.append(version("numba"))
@@ -83,7 +85,7 @@ def fingerprint() -> str:
         facts.append("no numba")
     for name in SOURCES:
         try:
-            st = (here / name).stat()
+            st = (package / name).stat()
             facts.append(f"{name} {st.st_size} {st.st_mtime_ns}")
         except OSError:
             facts.append(f"{name} missing")
