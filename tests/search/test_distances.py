@@ -10,8 +10,9 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from search_problems import random_ts
 
+from tlplan.env import ts as ts_module
 from tlplan.search import distances, jitcache
-from tlplan.search.distances import BACKENDS, Graph, arcs_graph, nearest_to_each, ts_graph
+from tlplan.search.distances import BACKENDS, arcs_graph, distances_to_sets, nearest_to_each
 
 
 def test_zero_length_arcs_are_arcs():
@@ -19,31 +20,30 @@ def test_zero_length_arcs_are_arcs():
     for how in BACKENDS:
         D = nearest_to_each(graph, [[0], [2], []], how)
         assert D.tolist() == [[0.0, 0.0, 1.0], [np.inf, np.inf, 0.0], [np.inf] * 3], how
-        D = nearest_to_each(graph, [[2]], how, reverse=True)
-        assert D.tolist() == [[1.0, 1.0, 0.0]], how
 
 
 @settings(max_examples=60, deadline=None)
 @given(st.integers(0, 2**31 - 1), st.booleans())
-def test_backends_agree(seed, reverse):
+def test_backends_agree_on_distances_to_sets(seed, numpy_reversal):
     rng = np.random.default_rng(seed)
-    graph = ts_graph(random_ts(rng))
-    sets = [rng.choice(graph.n_nodes, size=int(rng.integers(0, 4))) for _ in range(3)]
-    results = [nearest_to_each(graph, sets, how, reverse) for how in BACKENDS]
+    ts = random_ts(rng)
+    sets = [rng.choice(ts.n_nodes, size=int(rng.integers(0, 4))) for _ in range(3)]
+    limit = ts_module.NUMPY_REVERSE_MAX if numpy_reversal else -1  # ts.reversed() by numpy or by scipy
+    with pytest.MonkeyPatch.context() as patch:
+        patch.setattr(ts_module, "NUMPY_REVERSE_MAX", limit)
+        results = [distances_to_sets(ts, sets, how) for how in BACKENDS]
     for D in results[1:]:
         np.testing.assert_allclose(D, results[0], rtol=1e-12)
-
-
-def test_reversed_turns_every_arc_round():
-    graph = arcs_graph(3, np.array([0, 0, 2]), np.array([1, 2, 1]), np.array([1.0, 2.0, 3.0]))
-    back = graph.reversed()
-    arcs = {(int(u), int(v), float(w)) for u in range(3) for v, w in zip(*_arcs(back, u))}
-    assert arcs == {(1, 0, 1.0), (2, 0, 2.0), (1, 2, 3.0)}
-
-
-def _arcs(graph: Graph, u: int):
-    lo, hi = graph.indptr[u], graph.indptr[u + 1]
-    return graph.indices[lo:hi], graph.weights[lo:hi]
+    # distance *to* the set: brute force over the arcs, relaxed until nothing changes
+    for i, nodes in enumerate(sets):
+        dist = np.full(ts.n_nodes, np.inf)
+        dist[nodes] = 0.0
+        for _ in range(ts.n_nodes):
+            for u in range(ts.n_nodes):
+                heads, lengths = ts.neighbours(u)
+                if len(heads):
+                    dist[u] = min(dist[u], float(np.min(lengths + dist[heads])))
+        np.testing.assert_allclose(results[0][i], dist, rtol=1e-12)
 
 
 @pytest.mark.parametrize("cached, expected", [(True, "compiled"), (False, "scipy")])

@@ -9,6 +9,9 @@ from typing import Any
 
 import numpy as np
 
+#: Up to this many arcs :meth:`TransitionSystem.reversed` sorts with numpy; above, scipy's C transpose.
+NUMPY_REVERSE_MAX = 200_000
+
 
 @dataclass
 class TransitionSystem:
@@ -112,12 +115,19 @@ class TransitionSystem:
         """
         reverse = self.meta.get("_reverse")
         if reverse is None:
-            from scipy.sparse import csr_matrix
-
-            forward = csr_matrix((self.weights, self.indices, self.indptr), shape=(self.n_nodes, self.n_nodes))
-            rev = forward.tocsc()  # the CSC of the graph is the CSR of its reverse; explicit zeros kept
             index = np.int32 if self.n_nodes < 2**31 else np.int64
-            reverse = (rev.indptr.astype(np.int64), rev.indices.astype(index), rev.data.astype(np.float64))
+            if self.n_arcs <= NUMPY_REVERSE_MAX:  # a small graph: no scipy to import (a grid solve needs none)
+                order = np.argsort(self.indices, kind="stable")
+                tails = np.repeat(np.arange(self.n_nodes, dtype=index), np.diff(self.indptr))
+                indptr = np.zeros(self.n_nodes + 1, dtype=np.int64)
+                np.cumsum(np.bincount(self.indices, minlength=self.n_nodes), out=indptr[1:])
+                reverse = (indptr, tails[order], self.weights[order].astype(np.float64))
+            else:
+                from scipy.sparse import csr_matrix
+
+                forward = csr_matrix((self.weights, self.indices, self.indptr), shape=(self.n_nodes, self.n_nodes))
+                rev = forward.tocsc()  # the CSC of the graph is the CSR of its reverse; explicit zeros kept
+                reverse = (rev.indptr.astype(np.int64), rev.indices.astype(index), rev.data.astype(np.float64))
             self.meta["_reverse"] = reverse
         return reverse
 

@@ -41,28 +41,8 @@ def multi_source_dijkstra(indptr, indices, weights, sources, dist):
                 size = push_min(key, node, size, nd, v)
 
 
-@njit(cache=True)
-def transpose(indptr, indices, weights):
-    """The CSR of the reversed graph, by counting sort (arcs of a node stay in tail order)."""
-    n = len(indptr) - 1
-    rev_indptr = np.zeros(n + 1, dtype=np.int64)
-    for j in range(len(indices)):
-        rev_indptr[indices[j] + 1] += 1
-    for i in range(n):
-        rev_indptr[i + 1] += rev_indptr[i]
-    fill = rev_indptr[:-1].copy()
-    rev_indices, rev_weights = np.empty(len(indices), dtype=np.int64), np.empty(len(indices))
-    for u in range(n):
-        for j in range(indptr[u], indptr[u + 1]):
-            k = fill[indices[j]]
-            rev_indices[k], rev_weights[k] = u, weights[j]
-            fill[indices[j]] = k + 1
-    return rev_indptr, rev_indices, rev_weights
-
-
 def compile_dijkstra() -> bool:
-    """Compile both functions for their one signature, or load them from the cache; whether compiled."""
+    """Compile the Dijkstra for its one signature, or load it from the cache; whether compiled."""
     indptr, indices, weights = np.zeros(2, dtype=np.int64), np.zeros(0, dtype=np.int64), np.zeros(0)
     multi_source_dijkstra(indptr, indices, weights, np.zeros(1, dtype=np.int64), np.empty(1))
-    transpose(indptr, indices, weights)
-    return compiled_now(multi_source_dijkstra, transpose)
+    return compiled_now(multi_source_dijkstra)

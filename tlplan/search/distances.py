@@ -55,19 +55,6 @@ class Graph:
     def n_arcs(self) -> int:
         return len(self.indices)
 
-    def reversed(self) -> Graph:
-        """Every arc turned round (arcs into a node keep their tails' order)."""
-        tails = np.repeat(np.arange(self.n_nodes, dtype=np.int64), np.diff(self.indptr))
-        order = np.argsort(self.indices, kind="stable")
-        indptr = np.zeros(self.n_nodes + 1, dtype=np.int64)
-        np.cumsum(np.bincount(self.indices, minlength=self.n_nodes), out=indptr[1:])
-        return Graph(indptr, tails[order], self.weights[order])
-
-
-def ts_graph(ts: TransitionSystem) -> Graph:
-    """The transition system's arcs as a :class:`Graph`."""
-    return Graph(ts.indptr.astype(np.int64), ts.indices.astype(np.int64), ts.weights.astype(np.float64))
-
 
 def arcs_graph(n: int, tails: np.ndarray, heads: np.ndarray, lengths: np.ndarray) -> Graph:
     """The ``n``-node graph of the given arcs (shortest of parallel arcs, no self-loops)."""
@@ -85,7 +72,7 @@ def backend(n_arcs: int, n_searches: int) -> str:
     return "scipy"
 
 
-def nearest_to_each(graph: Graph, source_sets: list, how: str | None = None, reverse: bool = False) -> np.ndarray:
+def nearest_to_each(graph: Graph, source_sets: list, how: str | None = None) -> np.ndarray:
     """``D[i, v]``: the distance from the nearest node of ``source_sets[i]`` to ``v``.
 
     Parameters
@@ -95,9 +82,6 @@ def nearest_to_each(graph: Graph, source_sets: list, how: str | None = None, rev
         One Dijkstra per set (``inf`` everywhere for an empty set).
     how : str, optional
         One of :data:`BACKENDS`; default :func:`backend`'s choice.
-    reverse : bool
-        Search ``graph`` with every arc turned round: ``D[i, v]`` is then the
-        distance from ``v`` *to* the nearest node of ``source_sets[i]``.
 
     Returns
     -------
@@ -107,8 +91,7 @@ def nearest_to_each(graph: Graph, source_sets: list, how: str | None = None, rev
     sets = [np.asarray(s, dtype=np.int64) for s in source_sets]
     D = np.empty((len(sets), graph.n_nodes))
     if how == "python":
-        g = graph.reversed() if reverse else graph
-        lists = g.indptr.tolist(), g.indices.tolist(), g.weights.tolist()
+        lists = graph.indptr.tolist(), graph.indices.tolist(), graph.weights.tolist()
         for i, sources in enumerate(sets):
             D[i] = _heapq_dijkstra(*lists, sources.tolist())
         return D
@@ -117,18 +100,15 @@ def nearest_to_each(graph: Graph, source_sets: list, how: str | None = None, rev
         from scipy.sparse.csgraph import dijkstra
 
         matrix = csr_matrix((graph.weights, graph.indices, graph.indptr), shape=(graph.n_nodes,) * 2)
-        matrix = matrix.T.tocsr() if reverse else matrix  # the CSC of the transpose, converted in C
         for i, sources in enumerate(sets):
             D[i] = dijkstra(matrix, directed=True, indices=sources, min_only=True) if len(sources) else np.inf
         return D
     from concurrent.futures import ThreadPoolExecutor
 
-    from tlplan.search.dijkstra_kernel import multi_source_dijkstra, transpose  # loads (or compiles) it
-
-    g = Graph(*transpose(graph.indptr, graph.indices, graph.weights)) if reverse else graph
+    from tlplan.search.dijkstra_kernel import multi_source_dijkstra  # loads (or compiles) it
 
     def fill(i: int) -> None:
-        multi_source_dijkstra(g.indptr, g.indices, g.weights, sets[i], D[i])
+        multi_source_dijkstra(graph.indptr, graph.indices, graph.weights, sets[i], D[i])
 
     with ThreadPoolExecutor(max_workers=max(1, min(len(sets), os.cpu_count() or 1))) as pool:
         list(pool.map(fill, range(len(sets))))
