@@ -23,6 +23,7 @@ import shutil
 import tempfile
 from collections.abc import Callable, Sequence
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -171,7 +172,7 @@ def ts_from_arrays(arrays: dict[str, np.ndarray]) -> TransitionSystem | None:
     try:
         indptr, indices, keys = arrays["indptr"], arrays["indices"], arrays["keys"]
         consistent = len(keys) == len(indptr) - 1 and indptr[-1] == len(indices) == len(arrays["weights"])
-        streets = {name: arrays[name] for name in ARC_FIELDS if name in arrays}
+        streets: dict[str, Any] = {name: arrays[name] for name in ARC_FIELDS if name in arrays}
         consistent = consistent and _streets_consistent(streets, len(indices))
         reverse = tuple(arrays[f"reverse_{name}"] for name in ("indptr", "indices", "weights"))
         consistent = consistent and len(reverse[0]) == len(indptr) and len(reverse[1]) == len(indices)

@@ -127,7 +127,9 @@ def _interior(geometry: Any, tail: np.ndarray, head: np.ndarray) -> np.ndarray:
 
 def _both_ways(fields: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
     """The fields of an undirected graph's edges, then of their reverses (geometry reversed)."""
-    out = {name: np.tile(fields[name], 2) for name in ("arc_length_m", "arc_time_s") if name in fields}
+    out: dict[str, np.ndarray] = {
+        name: np.tile(fields[name], 2) for name in ("arc_length_m", "arc_time_s") if name in fields
+    }
     if "geometry_indptr" in fields:
         indptr, points = fields["geometry_indptr"], fields["geometry_points"]
         reversed_points = np.concatenate([points[lo:hi][::-1] for lo, hi in zip(indptr[:-1], indptr[1:])])

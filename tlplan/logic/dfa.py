@@ -71,7 +71,7 @@ class DFA:
         """
         s: int | None = self.initial
         for letter in word:
-            s = self.step(s, letter)
+            s = self.step(s, letter) if s is not None else None
             if s is None:
                 return False
         return s in self.accepting

@@ -114,7 +114,7 @@ def _tokenize(text: str) -> list[_Tok]:
         if m is None:
             raise AutomatonError(f"HOA line {line}: unexpected character {text[pos]!r}")
         kind = m.lastgroup
-        if kind not in ("space", "newline", "comment"):
+        if kind is not None and kind not in ("space", "newline", "comment"):
             tokens.append(_Tok(kind, m.group(), line))
         line += m.group().count("\n")
         pos = m.end()
@@ -190,7 +190,7 @@ class _HoaReader(TokenCursor[_Tok]):
         return self.body(starts)
 
     def header(self) -> list[int]:
-        starts = []
+        starts: list[int] = []
         while self.peek.kind == "header":
             tok = self.advance()
             if tok.text == "States:":

@@ -197,8 +197,8 @@ HEURISTIC_DTYPES = (np.float64, np.int64, np.int64, np.float64, np.float64)
 def problem_arrays(task: ProductTask) -> tuple:
     """The task's arrays with the fixed dtypes the kernel is compiled for (one specialisation)."""
     ts, t = task.ts, task.tables
-    arrays = (ts.indptr, ts.indices, ts.weights, task.node_letter, t.step_indptr, t.step_dst, t.step_weight)
-    arrays += (t.step_edge, t.eps_indptr, t.eps_dst, t.eps_weight, t.eps_edge, t.accepting)
+    arrays: tuple[np.ndarray, ...] = (ts.indptr, ts.indices, ts.weights, task.node_letter, t.step_indptr)
+    arrays += (t.step_dst, t.step_weight, t.step_edge, t.eps_indptr, t.eps_dst, t.eps_weight, t.eps_edge, t.accepting)
     return tuple(np.ascontiguousarray(a, dtype=d) for a, d in zip(arrays, PROBLEM_DTYPES))
 
 
@@ -255,7 +255,7 @@ def compile_kernel() -> bool:
     sizes = np.ones(5, dtype=np.int64)
     sizes[2:] = 0
     lengths = {0: 2, 3: 1, 4: 2, 8: 2, 12: 1}  # one node, one PA state, one letter, no arcs, no moves
-    prob = tuple(np.zeros(lengths.get(i, 0), dtype=d) for i, d in enumerate(PROBLEM_DTYPES))
+    prob: tuple[np.ndarray, ...] = tuple(np.zeros(lengths.get(i, 0), dtype=d) for i, d in enumerate(PROBLEM_DTYPES))
     heur = (np.zeros(1), np.zeros(2, dtype=np.int64), np.zeros(0, dtype=np.int64), np.zeros(0), np.zeros((0, 1)))
     store = kernel_init(prob, heur, sizes, 1.0, _new_store(1), np.int64(0))
     kernel_step(prob, heur, sizes, 1.0, store, np.int64(0))

@@ -74,6 +74,7 @@ class _Alg1:
         return EXHAUSTED
 
     def path(self) -> list[Step]:
+        assert self.goal is not None  # called once a goal was popped
         _, _, _, s, _, parent, edge, eps = self.goal
         steps = [Step(s[0], s[1], edge, eps)]
         while parent is not None:
@@ -92,6 +93,7 @@ def search(task: ProductTask, h: HeuristicTable, watch: LimitWatch) -> SearchRes
         status=STATUS[code], expanded=run.expanded, pushed=run.pushed, limit=limit, runtime_s=time.perf_counter() - t0
     )
     if code == FOUND:
+        assert run.goal is not None  # FOUND: a goal was popped
         result.path, result.cost = run.path(), run.goal[4]
     result.extra["optimal"] = h.admissible and h.consistent
     return result

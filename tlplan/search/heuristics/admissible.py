@@ -124,7 +124,9 @@ def _targets(node_letter: np.ndarray, needed: np.ndarray, n_letters: int) -> _Ta
         if len(members[c]) <= SPLIT_MAX and arrays + len(members[c]) - 1 <= budget:
             split.add(c)
             arrays += len(members[c]) - 1
-    letter, nodes, first, count = [], [], np.zeros(n_letters, dtype=np.int64), np.zeros(n_letters, dtype=np.int64)
+    letter: list[int] = []
+    nodes: list = []
+    first, count = np.zeros(n_letters, dtype=np.int64), np.zeros(n_letters, dtype=np.int64)
     for c in sorted(members):
         groups = [members[c][i : i + 1] for i in range(len(members[c]))] if c in split else [members[c]]
         first[c], count[c] = len(letter), len(groups)
