@@ -50,3 +50,18 @@ def test_non_cosafe_formula_shows_a_caret(tlplan):
 def test_bad_rule_is_exit_2(tlplan):
     run = tlplan("automaton", "F a", "--relax", "a->b:lots")
     assert run.code == 2 and "Traceback" not in run.stderr
+
+
+def test_spot_syntax_and_guarantee_class(tlplan):
+    run = tlplan("automaton", "d => (Xa <-> XXXc) U (b && Fe) | F (g ^ h)", "--format", "hoa")
+    assert run.code == 0, run.stderr
+    assert run.stdout.startswith("HOA: v1")
+
+
+def test_too_deep_and_too_long_formulas_are_not_tracebacks(tlplan):
+    deep = tlplan("automaton", "X " * 500 + "a")
+    assert deep.code == 2 and "Traceback" not in deep.stderr
+    assert "nested too deeply" in deep.stderr and deep.stderr.splitlines()[-1].strip() == "^"
+    long = tlplan("automaton", " & ".join(f"p{i}" for i in range(10_000)), "--format", "json")  # < 128 kB argv
+    assert long.code == 0, long.stderr[-500:]
+    assert len(json.loads(long.stdout)["states"]) == 2
