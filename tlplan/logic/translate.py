@@ -84,7 +84,9 @@ def translate(formula: str | Formula, backend: str = "native") -> DFA:
         with _cyclic_gc_paused():
             return _Progression(nnf).dfa()
     if backend == "spot":
-        return _translate_with_spot(text)
+        # The negation normal form, where !X f is already X !f: Spot's LTLf
+        # reading would take a negated X as a weak next.
+        return _translate_with_spot(to_text(nnf))
     raise TlplanError(f"unknown translation backend {backend!r} (expected 'native' or 'spot')")
 
 
