@@ -8,6 +8,7 @@ import signal
 import subprocess
 import sys
 import time
+from pathlib import Path
 
 import pytest
 from cli_support import PROBLEMS, ROOT, write
@@ -101,3 +102,33 @@ def test_ctrl_c_stops_the_campaign_keeping_finished_rows(tmp_path, cache_dir):
     assert "Traceback" not in stderr and "every finished cell is in" in stderr
     (pending,) = pending_cells(load_campaign(campaign), read_rows(results))
     assert pending.problem == "big.yaml"
+
+
+def test_batch_on_a_cluster_started_with_dask_scheduler_and_dask_worker(tlplan, tmp_path, cache_dir):
+    dask = Path(sys.executable).with_name("dask")
+    address_file = tmp_path / "scheduler.json"
+    env = dict(os.environ, XDG_CACHE_HOME=str(cache_dir))
+    quiet = {"stdout": subprocess.DEVNULL, "stderr": subprocess.DEVNULL, "env": env, "cwd": tmp_path}
+    loopback = ["--host", "127.0.0.1", "--no-dashboard"]
+    started = [
+        subprocess.Popen([dask, "scheduler", "--port", "0", "--scheduler-file", address_file, *loopback], **quiet)
+    ]
+    try:
+        deadline = time.monotonic() + 60
+        while not (address_file.exists() and address_file.stat().st_size) and time.monotonic() < deadline:
+            time.sleep(0.2)
+        worker = [dask, "worker", "--scheduler-file", address_file, "--nworkers", "1", "--nthreads", "1", *loopback]
+        started.append(subprocess.Popen(worker, **quiet))
+        address = json.loads(address_file.read_text())["address"]
+        campaign = write(tmp_path / "campaign.yaml", CAMPAIGN)
+        run = tlplan("batch", campaign, "--json", "-q", "--scheduler", address)
+        assert run.code == 0, run.stderr
+        assert [r["status"] for r in run.json()] == ["optimal", "feasible"]
+        assert tlplan("batch", campaign, "--json", "--scheduler", address, "--workers", "2").code == 2
+    finally:
+        for proc in reversed(started):
+            proc.terminate()
+            try:
+                proc.wait(timeout=30)
+            except subprocess.TimeoutExpired:
+                proc.kill()
