@@ -59,7 +59,7 @@ def dask_client(workers: int | None = None, scheduler: str | None = None):
                     # the scheduler serves health checks over HTTP even without a dashboard: on a free
                     # loopback port, not on 8787, which another cluster on the machine may hold
                     scheduler_kwargs={"dashboard_address": "127.0.0.1:0"},
-                    silence_logs=logging.ERROR,
+                    silence_logs=logging.CRITICAL,  # a cell's failure is its row; shutdown chatter is noise
                 )
             finally:
                 signal.signal(signal.SIGINT, previous)
