@@ -89,6 +89,21 @@ def solve(
     table = _heuristic(task, heuristic, gamma, d_min)
     watch.exclude(table.extra.get("jit_s", 0.0))
     result = ENGINES[engine](task, table, watch)
+    expanded, pushed, searched, rounds = result.expanded, result.pushed, result.runtime_s, 1
+    while result.limit == "bound":
+        # The search went past the distances the heuristic has: widen them and search again.
+        table = table.widen(result.extra["bound_f"])
+        result = ENGINES[engine](task, table, watch)
+        expanded, pushed, searched, rounds = (
+            expanded + result.expanded,
+            pushed + result.pushed,
+            searched + result.runtime_s,
+            rounds + 1,
+        )
+    result.expanded, result.pushed, result.runtime_s = expanded, pushed, searched
+    if "bound" in table.extra:
+        bound = table.bound if np.isfinite(table.bound) else None  # JSON has no infinity
+        result.extra.update(bound_rounds=rounds, bound=bound, radii=table.extra["radii"])
     result.precompute_s = table.precompute_s
     result.runtime_s += table.precompute_s
     result.extra["heuristic"] = table.name

@@ -2,6 +2,8 @@
 
 It runs without the GIL, so :func:`tlplan.search.distances.distances_to_sets`
 spreads the targets over the machine's cores; scipy's Dijkstra holds the GIL.
+It pauses at a radius or once given nodes are reached, and resumes later
+(:class:`tlplan.search.distances.Reach`).
 Used once numba's cache holds it (``tlplan warmup``); compiling it costs about
 1.5 s, more than scipy needs for a city graph's heuristic.
 """
@@ -15,21 +17,20 @@ from tlplan.search.jitcache import compiled_now, njit
 
 
 @njit(cache=True, nogil=True)
-def multi_source_dijkstra(indptr, indices, weights, sources, dist):
-    """Fill ``dist`` with the distance from the nearest of ``sources`` (``inf`` if unreached).
+def advance(indptr, indices, weights, dist, key, node, size, radius, stop_indptr, stop_nodes):
+    """Resume a paused Dijkstra (heap ``key``/``node`` of ``size`` entries, distances ``dist``).
 
-    A binary heap with lazy deletion (a node may sit in it more than once; stale
-    entries are skipped when popped), at most one entry per arc relaxation.
+    Settles nodes in order of distance while the nearest unsettled one is within
+    ``radius``; when ``stop_indptr`` has groups, it stops as soon as each group
+    ``stop_nodes[stop_indptr[k]:stop_indptr[k + 1]]`` has a settled node.  A binary
+    heap with lazy deletion (stale entries are skipped when popped).  Returns
+    ``(size, key, node)``: the heap doubles when full.
     """
-    dist[:] = np.inf
-    cap = len(indices) + len(sources) + 1
-    key, node = np.empty(cap), np.empty(cap, dtype=np.int64)
-    size = 0
-    for s in sources:
-        if dist[s] > 0.0:
-            dist[s] = 0.0
-            size = push_min(key, node, size, 0.0, s)
-    while size > 0:
+    pops, every = 0, max(64, len(stop_nodes))  # checks cost O(1) a pop, overshoot is a few settled nodes
+    while size > 0 and key[0] <= radius:
+        if len(stop_indptr) > 1 and pops % every == 0 and _groups_reached(dist, key[0], stop_indptr, stop_nodes):
+            break
+        pops += 1
         d, u = key[0], node[0]
         size = pop_min(key, node, size)
         if d > dist[u]:
@@ -38,11 +39,33 @@ def multi_source_dijkstra(indptr, indices, weights, sources, dist):
             v, nd = indices[j], d + weights[j]
             if nd < dist[v]:
                 dist[v] = nd
+                if size == len(key):
+                    key, node = np.concatenate((key, np.empty_like(key))), np.concatenate((node, np.empty_like(node)))
                 size = push_min(key, node, size, nd, v)
+    return size, key, node
+
+
+@njit(cache=True, inline="always")
+def _groups_reached(dist, frontier, stop_indptr, stop_nodes):
+    """Whether every group has a node whose distance is final (at most the frontier)."""
+    for k in range(len(stop_indptr) - 1):
+        found = False
+        for i in range(stop_indptr[k], stop_indptr[k + 1]):
+            if dist[stop_nodes[i]] <= frontier:
+                found = True
+                break
+        if not found:
+            return False
+    return True
 
 
 def compile_dijkstra() -> bool:
-    """Compile the Dijkstra for its one signature, or load it from the cache; whether compiled."""
+    """Compile the Dijkstra for its one signature, or load it from the cache; whether compiled.
+
+    :func:`advance` reads int32 heads (as a map stores them: no copy of a continental one).
+    """
     indptr, indices, weights = np.zeros(2, dtype=np.int64), np.zeros(0, dtype=np.int64), np.zeros(0)
-    multi_source_dijkstra(indptr, indices, weights, np.zeros(1, dtype=np.int64), np.empty(1))
-    return compiled_now(multi_source_dijkstra)
+    groups, nodes = np.zeros(2, dtype=np.int64), np.zeros(1, dtype=np.int64)
+    heap = np.zeros(1), np.zeros(1, dtype=np.int64)
+    advance(indptr, indices.astype(np.int32), weights, np.zeros(1), *heap, 1, np.inf, groups, nodes)
+    return compiled_now(advance)

@@ -41,7 +41,7 @@ BACKENDS = ("python", "compiled", "scipy")
 
 @dataclass
 class Graph:
-    """A directed graph in CSR arrays (int64 offsets and heads, float64 lengths)."""
+    """A directed graph in CSR arrays (int64 offsets, int32 or int64 heads, float64 lengths)."""
 
     indptr: np.ndarray
     indices: np.ndarray
@@ -103,16 +103,97 @@ def nearest_to_each(graph: Graph, source_sets: list, how: str | None = None) -> 
         for i, sources in enumerate(sets):
             D[i] = dijkstra(matrix, directed=True, indices=sources, min_only=True) if len(sources) else np.inf
         return D
+    reaches = [Reach(graph, sources, D[i]) for i, sources in enumerate(sets)]
+    advance_all(reaches, [np.inf] * len(reaches))
+    return D
+
+
+class Reach:
+    """A compiled Dijkstra from a node set, run only as far as asked, and resumable.
+
+    ``dist[x]`` is exact wherever ``dist[x] <= frontier``, and every node not yet
+    settled is at least ``frontier`` away, so ``min(dist, frontier)`` is a lower
+    bound on the distance everywhere and exact within the frontier.  Once the
+    search has run dry the frontier is ``inf`` and ``dist`` exact (``inf`` where
+    unreachable).
+
+    Parameters
+    ----------
+    graph : Graph
+    sources : array-like of int
+        At distance 0.
+    dist : ndarray of float64, shape (n,), optional
+        Where the distances live (e.g. a row of a table); filled here.
+    """
+
+    def __init__(self, graph: Graph, sources, dist: np.ndarray | None = None):
+        from tlplan.search import dijkstra_kernel  # loads (or compiles) it
+
+        self._advance = dijkstra_kernel.advance
+        self.indptr = np.asarray(graph.indptr, dtype=np.int64)
+        self.indices = np.asarray(graph.indices, dtype=np.int32)  # the signature it is compiled for
+        self.weights = np.asarray(graph.weights, dtype=np.float64)
+        self.dist = np.empty(graph.n_nodes) if dist is None else dist
+        self.dist[:] = np.inf
+        sources = np.unique(np.asarray(sources, dtype=np.int64))
+        self.dist[sources] = 0.0
+        self.key = np.zeros(max(1024, 2 * len(sources)))  # equal keys: a heap as they stand
+        self.node = np.zeros(len(self.key), dtype=np.int64)
+        self.node[: len(sources)] = sources
+        self.size = len(sources)
+
+    @property
+    def frontier(self) -> float:
+        """Every node not yet settled is at least this far (``inf``: all are settled)."""
+        return float(self.key[0]) if self.size else np.inf
+
+    def advance(self, radius: float = np.inf, stop: list | None = None) -> None:
+        """Settle every node within ``radius``; with ``stop`` (node sets), only until each set has a settled node."""
+        groups = [np.asarray(g, dtype=np.int64) for g in stop or []]
+        stop_indptr = np.cumsum([0] + [len(g) for g in groups], dtype=np.int64) if groups else np.zeros(0, np.int64)
+        stop_nodes = np.concatenate(groups) if groups else np.zeros(0, dtype=np.int64)
+        self.size, self.key, self.node = self._advance(
+            self.indptr,
+            self.indices,
+            self.weights,
+            self.dist,
+            self.key,
+            self.node,
+            self.size,
+            float(radius),
+            stop_indptr,
+            stop_nodes,
+        )
+
+
+def advance_all(reaches: list[Reach], radii, stop: list | None = None) -> None:
+    """``reaches[i].advance(radii[i], stop)`` for every ``i`` that has work left, one per core."""
+    work = [(r, radius) for r, radius in zip(reaches, radii) if r.size and (stop or radius >= r.frontier)]
+    if len(work) <= 1:
+        for reach, radius in work:
+            reach.advance(radius, stop)
+        return
     from concurrent.futures import ThreadPoolExecutor
 
-    from tlplan.search.dijkstra_kernel import multi_source_dijkstra  # loads (or compiles) it
+    with ThreadPoolExecutor(max_workers=max(1, min(len(work), os.cpu_count() or 1))) as pool:
+        list(pool.map(lambda item: item[0].advance(item[1], stop), work))
 
-    def fill(i: int) -> None:
-        multi_source_dijkstra(graph.indptr, graph.indices, graph.weights, sets[i], D[i])
 
-    with ThreadPoolExecutor(max_workers=max(1, min(len(sets), os.cpu_count() or 1))) as pool:
-        list(pool.map(fill, range(len(sets))))
-    return D
+def reaches_to_sets(ts: TransitionSystem, node_sets: list) -> tuple[np.ndarray, list[Reach]]:
+    """Paused Dijkstras towards each of ``node_sets``, and the table ``D`` their distances live in.
+
+    Row ``i`` of ``D`` belongs to ``reaches[i]``, a search on the reversed TS
+    that has settled nothing but its sources yet.
+    """
+    D = np.empty((len(node_sets), ts.n_nodes))
+    reverse = reversed_graph(ts)
+    return D, [Reach(reverse, nodes, D[i]) for i, nodes in enumerate(node_sets)]
+
+
+def reversed_graph(ts: TransitionSystem) -> Graph:
+    """The TS with every arc turned round, as a map's cache stores it (no transpose per solve)."""
+    indptr, indices, weights = ts.reversed()
+    return Graph(np.asarray(indptr, dtype=np.int64), np.asarray(indices), np.asarray(weights, dtype=np.float64))
 
 
 def _heapq_dijkstra(indptr: list, indices: list, weights: list, sources: list) -> list:
@@ -152,7 +233,4 @@ def distances_to_sets(ts: TransitionSystem, node_sets: list, how: str | None = N
     distance *from* it with every arc turned round); ``how`` as in
     :func:`nearest_to_each`, default ``backend(ts.n_arcs, len(node_sets))``.
     """
-    # The reversed CSR is stored with a cached map: no transpose per solve.
-    indptr, indices, weights = ts.reversed()
-    reverse = Graph(np.asarray(indptr, dtype=np.int64), np.asarray(indices, dtype=np.int64), np.asarray(weights))
-    return nearest_to_each(reverse, node_sets, how or backend(ts.n_arcs, len(node_sets)))
+    return nearest_to_each(reversed_graph(ts), node_sets, how or backend(ts.n_arcs, len(node_sets)))

@@ -24,7 +24,7 @@ from tlplan.search import jitcache
 from tlplan.search.heap import heap_pop, heap_push
 from tlplan.search.heuristics.table import HeuristicTable
 from tlplan.search.jitcache import compiled_now, njit
-from tlplan.search.limits import BUDGET, EXHAUSTED, FOUND, STATUS, LimitWatch, run_in_chunks
+from tlplan.search.limits import BOUND, BUDGET, EXHAUSTED, FOUND, STATUS, LimitWatch, run_in_chunks
 from tlplan.search.python_astar import CLOSED, EPS, Search, path_of
 from tlplan.search.task import ProductTask, SearchResult
 
@@ -40,10 +40,11 @@ N_ENT, HEAP, COUNTER, EXPANDED, PUSHED, REOPENED, GOAL = range(7)
 @njit(cache=True, inline="always")
 def evaluate(heur, x, q):
     """:meth:`HeuristicTable.__call__` for compiled code (``heur`` = :meth:`HeuristicTable.arrays`)."""
-    c0, row_indptr, row_target, row_const, D = heur
+    c0, row_indptr, row_target, row_const, D, cap = heur
     best = c0[q]
     for j in range(row_indptr[q], row_indptr[q + 1]):
-        v = D[row_target[j], x] + row_const[j]
+        t = row_target[j]
+        v = min(D[t, x], cap[t]) + row_const[j]
         if v < best:
             best = v
     return best
@@ -131,8 +132,11 @@ def kernel_init(prob, heur, sizes, lam, store, start):
 
 
 @njit(cache=True)
-def kernel_step(prob, heur, sizes, lam, store, budget):
-    """Expand at most ``budget`` states; returns ``(code, store)`` (code: FOUND, EXHAUSTED, BUDGET).
+def kernel_step(prob, heur, sizes, lam, store, budget, bound):
+    """Expand at most ``budget`` states; returns ``(code, store)`` (code: FOUND, EXHAUSTED, BUDGET, BOUND).
+
+    BOUND: the next state's ``f`` (its key on the heap) exceeds ``bound``, the
+    heuristic's :attr:`~HeuristicTable.bound`; the state stays on the heap.
 
     Successor order matches :meth:`ProductTask.successors`: waiting, the arcs
     in CSR order, then the deletion moves.
@@ -156,6 +160,8 @@ def kernel_step(prob, heur, sizes, lam, store, budget):
         if accepting[q]:
             cnt[GOAL] = e
             return FOUND, store
+        if hf[0] > bound:
+            return BOUND, store
         if done == budget:
             return BUDGET, store
         cnt[HEAP] = heap_pop(hf, hg, hc, he, cnt[HEAP])
@@ -191,7 +197,7 @@ PROBLEM_DTYPES = (
     np.int32,
     np.bool_,  # accepting
 )
-HEURISTIC_DTYPES = (np.float64, np.int64, np.int64, np.float64, np.float64)
+HEURISTIC_DTYPES = (np.float64, np.int64, np.int64, np.float64, np.float64, np.float64)
 
 
 def problem_arrays(task: ProductTask) -> tuple:
@@ -257,8 +263,9 @@ def compile_kernel() -> bool:
     lengths = {0: 2, 3: 1, 4: 2, 8: 2, 12: 1}  # one node, one PA state, one letter, no arcs, no moves
     prob: tuple[np.ndarray, ...] = tuple(np.zeros(lengths.get(i, 0), dtype=d) for i, d in enumerate(PROBLEM_DTYPES))
     heur = (np.zeros(1), np.zeros(2, dtype=np.int64), np.zeros(0, dtype=np.int64), np.zeros(0), np.zeros((0, 1)))
+    heur += (np.zeros(0),)
     store = kernel_init(prob, heur, sizes, 1.0, _new_store(1), np.int64(0))
-    kernel_step(prob, heur, sizes, 1.0, store, np.int64(0))
+    kernel_step(prob, heur, sizes, 1.0, store, np.int64(0), np.inf)
     return compiled_now(kernel_init, kernel_step)
 
 
@@ -280,7 +287,7 @@ def search(task: ProductTask, h: HeuristicTable, watch: LimitWatch, resume: Sear
 
     def step(budget: int) -> int:
         nonlocal store
-        code, store = kernel_step(prob, heur, sizes, lam, store, np.int64(budget))
+        code, store = kernel_step(prob, heur, sizes, lam, store, np.int64(budget), float(h.bound))
         return code
 
     def progress() -> tuple[int, int]:
@@ -292,9 +299,11 @@ def search(task: ProductTask, h: HeuristicTable, watch: LimitWatch, resume: Sear
         status=STATUS[code],
         expanded=int(cnt[EXPANDED]),
         pushed=int(cnt[PUSHED]),
-        limit=limit,
+        limit="bound" if code == BOUND else limit,
         runtime_s=time.perf_counter() - t0,
     )
+    if code == BOUND:
+        result.extra["bound_f"] = float(store[6][0])
     if code == FOUND:
         ent_state, ent_g, ent_parent, ent_edge, ent_flags = store[1:6]
         result.path = path_of(ent_state, ent_parent, ent_edge, ent_flags, cnt[GOAL], task.n_states)

@@ -8,8 +8,10 @@ from dataclasses import dataclass
 
 #: What one chunk of search reports (the kernel returns the same codes).
 BUDGET, FOUND, EXHAUSTED = 0, 1, 2
+#: The next state's f exceeds the heuristic's bound (:attr:`HeuristicTable.bound`): widen it, search again.
+BOUND = 3
 #: The :class:`SearchResult` status of a final code.
-STATUS = {FOUND: "found", EXHAUSTED: "infeasible", BUDGET: "limit"}
+STATUS = {FOUND: "found", EXHAUSTED: "infeasible", BUDGET: "limit", BOUND: "limit"}
 
 
 @dataclass

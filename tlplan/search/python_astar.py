@@ -22,7 +22,7 @@ import time
 import numpy as np
 
 from tlplan.search.heuristics.table import HeuristicTable
-from tlplan.search.limits import BUDGET, EXHAUSTED, FOUND, STATUS, LimitWatch, run_in_chunks
+from tlplan.search.limits import BOUND, BUDGET, EXHAUSTED, FOUND, STATUS, LimitWatch, run_in_chunks
 from tlplan.search.task import ProductTask, SearchResult, Step
 
 #: Expansions between two limit checks.
@@ -53,9 +53,14 @@ class Search:
         self.c0 = np.asarray(h.c0, dtype=np.float64).tolist()
         D = np.ascontiguousarray(h.D, dtype=np.float64)
         targets, consts, bounds = h.row_target.tolist(), h.row_const.tolist(), h.row_indptr.tolist()
+        caps = np.asarray(h.cap, dtype=np.float64).tolist()
         # memoryview rows: indexing one gives a Python float, ten times faster than numpy's scalars
         views = [memoryview(D[i]) for i in range(len(D))]
-        self.rows = [[(views[targets[j]], consts[j]) for j in range(lo, hi)] for lo, hi in zip(bounds, bounds[1:])]
+        self.rows = [
+            [(views[targets[j]], caps[targets[j]], consts[j]) for j in range(lo, hi)]
+            for lo, hi in zip(bounds, bounds[1:])
+        ]
+        self.bound, self.bound_f = float(h.bound), None
         self.index: dict[int, int] = {}  # state -> entry
         self.ent_state: list[int] = []
         self.ent_g: list[float] = []
@@ -71,8 +76,8 @@ class Search:
 
     def _h(self, x: int, q: int) -> float:
         best = self.c0[q]
-        for row, const in self.rows[q]:
-            v = row[x] + const
+        for row, cap, const in self.rows[q]:
+            v = min(row[x], cap) + const
             if v < best:
                 best = v
         return best
@@ -116,7 +121,7 @@ class Search:
         steps, relax, node_letter = self.steps, self._relax, self.node_letter
         done = 0
         while heap:
-            _, neg_g, _, e = heap[0]
+            f, neg_g, _, e = heap[0]
             g = ent_g[e]
             if -neg_g > g or ent_flags[e] & CLOSED:
                 heapq.heappop(heap)  # stale entry
@@ -125,6 +130,9 @@ class Search:
             if self.accepting[q]:
                 self.goal = e
                 return FOUND
+            if f > self.bound:
+                self.bound_f = f
+                return BOUND
             if done == budget:
                 return BUDGET
             heapq.heappop(heap)
@@ -147,8 +155,14 @@ class Search:
     def result(self, code: int, limit: str | None, runtime_s: float) -> SearchResult:
         """The :class:`SearchResult` of a search that ended here with ``code``."""
         result = SearchResult(
-            status=STATUS[code], expanded=self.expanded, pushed=self.pushed, limit=limit, runtime_s=runtime_s
+            status=STATUS[code],
+            expanded=self.expanded,
+            pushed=self.pushed,
+            limit="bound" if code == BOUND else limit,
+            runtime_s=runtime_s,
         )
+        if code == BOUND:
+            result.extra["bound_f"] = self.bound_f
         if code == FOUND:
             result.path = path_of(
                 self.ent_state, self.ent_parent, self.ent_edge, self.ent_flags, self.goal, self.n_states

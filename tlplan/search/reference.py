@@ -17,7 +17,7 @@ import math
 import time
 
 from tlplan.search.heuristics.table import HeuristicTable
-from tlplan.search.limits import BUDGET, EXHAUSTED, FOUND, STATUS, LimitWatch, run_in_chunks
+from tlplan.search.limits import BOUND, BUDGET, EXHAUSTED, FOUND, STATUS, LimitWatch, run_in_chunks
 from tlplan.search.task import ProductTask, SearchResult, Step
 
 #: Expansions between two limit checks.
@@ -55,15 +55,15 @@ class _Alg1:
         task, queue, explored = self.task, self.queue, self.explored
         done = 0
         while queue:
-            _, _, _, s, g, parent, edge, eps = item = heapq.heappop(queue)
+            f, _, _, s, g, parent, edge, eps = item = heapq.heappop(queue)
             if task.is_goal(s[1]):
                 self.goal = item
                 return FOUND
             if s in explored:
                 continue
-            if done == budget:
+            if f > self.h.bound or done == budget:
                 heapq.heappush(queue, item)  # popped one too many: put it back for the next chunk
-                return BUDGET
+                return BUDGET if f <= self.h.bound else BOUND
             explored.add(s)
             self.parents[s] = (parent, edge, eps)
             done += 1
@@ -90,8 +90,14 @@ def search(task: ProductTask, h: HeuristicTable, watch: LimitWatch) -> SearchRes
     run = _Alg1(task, h)
     code, limit = run_in_chunks(run.step, lambda: (run.expanded, 0), watch, CHUNK)
     result = SearchResult(
-        status=STATUS[code], expanded=run.expanded, pushed=run.pushed, limit=limit, runtime_s=time.perf_counter() - t0
+        status=STATUS[code],
+        expanded=run.expanded,
+        pushed=run.pushed,
+        limit="bound" if code == BOUND else limit,
+        runtime_s=time.perf_counter() - t0,
     )
+    if code == BOUND:
+        result.extra["bound_f"] = run.queue[0][0]
     if code == FOUND:
         assert run.goal is not None  # FOUND: a goal was popped
         result.path, result.cost = run.path(), run.goal[4]

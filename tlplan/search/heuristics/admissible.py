@@ -20,7 +20,15 @@ import numpy as np
 
 from tlplan.relax.tables import LetterTables
 from tlplan.search import jitcache
-from tlplan.search.distances import all_pairs, arcs_graph, backend, distances_to_sets, nearest
+from tlplan.search.distances import (
+    advance_all,
+    all_pairs,
+    arcs_graph,
+    backend,
+    distances_to_sets,
+    nearest,
+    reaches_to_sets,
+)
 from tlplan.search.heuristics.memo import MEMO
 from tlplan.search.heuristics.table import HeuristicTable
 from tlplan.search.task import ProductTask
@@ -64,40 +72,124 @@ class _Targets:
 
 
 def build(task: ProductTask) -> HeuristicTable:
-    """The admissible heuristic of ``task`` (see the module docstring)."""
+    """The admissible heuristic of ``task`` (see the module docstring).
+
+    With the compiled Dijkstra, distances are computed only as far as the
+    search can use them (``docs/heuristics.md``, "Bounded precomputation"):
+    first until the places and the start are reached, which gives a lower
+    bound ``L`` on the optimal cost, then out to the radius each target needs
+    for a search bounded by ``L``; the table's :meth:`~HeuristicTable.widen`
+    goes further when the search shows the bound too small.  Otherwise (small
+    graphs, the scipy fallback, a campaign sharing tables between its cells)
+    they are computed whole.
+    """
     t0 = time.perf_counter()
-    tables, lam = task.tables, task.lam
+    tables = task.tables
     letter_moves, eps_moves = _useful_moves(tables, np.bincount(task.node_letter, minlength=tables.n_letters))
     targets = _targets(task.node_letter, np.unique(letter_moves.letter), tables.n_letters)
     sets = [nodes for nodes, row in zip(targets.nodes, targets.row) if row >= 0]
     how = backend(task.ts.n_arcs, len(sets))
     # Loading the compiled Dijkstra is reported apart, as jit_s, not as precomputation.
     jit_s = jitcache.compile_part("dijkstra")[0] if how == "compiled" else 0.0
-    compute = functools.partial(distances_to_sets, how=how)
-    D, reused = MEMO.distances(task.ts, sets, compute)  # shared by a campaign's cells on one map
-    moves = _per_target(letter_moves, targets)
-    H = _abstract_cost_to_go(tables, moves, eps_moves, _target_minima(D, targets), lam)
-    E = _epsilon_closure(tables, eps_moves, lam)
-    c0, row_indptr, row_target, row_const = _rows(tables, moves, H, E, targets.row, lam)
-    return HeuristicTable(
-        name="admissible",
-        c0=c0,
-        row_indptr=row_indptr,
-        row_target=row_target,
-        row_const=row_const,
-        D=D,
-        admissible=True,
-        consistent=True,
-        precompute_s=time.perf_counter() - t0 - jit_s,
-        extra={
-            "targets": len(targets.row),
-            "distance_arrays": len(D),
-            "distances_reused": reused,
-            "dijkstra": how,
-            "rows": len(row_target),
-            "jit_s": jit_s,
-        },
-    )
+    parts = _Parts(task, targets, _per_target(letter_moves, targets), eps_moves, how, jit_s)
+    if how != "compiled" or MEMO.max_bytes > 0:
+        D, reused = MEMO.distances(task.ts, sets, functools.partial(distances_to_sets, how=how))
+        table = parts.table(D, np.full(len(D), np.inf))
+        table.extra["distances_reused"] = reused
+        table.precompute_s = time.perf_counter() - t0 - jit_s
+        return table
+    D, reaches = reaches_to_sets(task.ts, sets)
+    advance_all(reaches, [np.inf] * len(reaches), stop=[*sets, np.array([task.start])])
+    first = parts.table(D, _frontiers(reaches))
+    lower = min((g + first(x, q) for x, q, g, _ in task.initial_states()), default=np.inf)
+    parts.spent = time.perf_counter() - t0 - jit_s
+    return _bounded(parts, D, reaches, lower * (1 + BOUND_SLACK))
+
+
+#: The first bound is the lower bound L times (1 + this): L itself, up to rounding in the sums.
+BOUND_SLACK = 1e-9
+
+
+@dataclass
+class _Parts:
+    """What the table is built from, apart from the distances."""
+
+    task: ProductTask
+    targets: _Targets
+    moves: _Moves
+    eps: _Moves
+    how: str
+    jit_s: float
+    spent: float = 0.0
+
+    def __post_init__(self):
+        self.E = _epsilon_closure(self.task.tables, self.eps, self.task.lam)
+
+    def table(self, D: np.ndarray, cap: np.ndarray) -> HeuristicTable:
+        """The table of distances ``D`` known exactly up to ``cap`` (per row)."""
+        tables, lam, targets = self.task.tables, self.task.lam, self.targets
+        M = self.M = _target_minima(D, cap, targets)
+        H = _abstract_cost_to_go(tables, self.moves, self.eps, M, lam)
+        c0, row_indptr, row_target, row_const = _rows(tables, self.moves, H, self.E, targets.row, lam)
+        return HeuristicTable(
+            name="admissible",
+            c0=c0,
+            row_indptr=row_indptr,
+            row_target=row_target,
+            row_const=row_const,
+            D=D,
+            cap=cap,
+            admissible=True,
+            consistent=True,
+            extra={
+                "targets": len(targets.row),
+                "distance_arrays": len(D),
+                "dijkstra": self.how,
+                "rows": len(row_target),
+                "jit_s": self.jit_s,
+            },
+        )
+
+    def radii(self, table: HeuristicTable, D: np.ndarray, cap: np.ndarray, bound: float) -> np.ndarray:
+        """How far each distance row must be exact for a search bounded by ``bound``.
+
+        Row ``t`` serves states ``q`` at cost ``G(q)`` or more (:func:`_cost_to_come`)
+        with constants ``K``; beyond ``bound - min(G(q) + K)`` its capped value already
+        puts ``f`` above the bound.
+        """
+        tables, start = self.task.tables, self.task.start
+        at_start = np.array([min(D[t, start], cap[t]) for t in range(len(D))])
+        G = _cost_to_come(self.task, self.moves, self.eps, self.M, at_start, self.targets)
+        state = np.repeat(np.arange(tables.n_states), np.diff(table.row_indptr))
+        least = np.full(len(D), np.inf)
+        np.minimum.at(least, table.row_target, G[state] + table.row_const)
+        with np.errstate(invalid="ignore"):
+            return np.where(np.isinf(least), -np.inf, bound - least)  # a row no reachable state reads: none
+
+
+def _bounded(parts: _Parts, D: np.ndarray, reaches: list, bound: float) -> HeuristicTable:
+    """The table for a search bounded by ``bound``: every distance row advanced as far as it needs."""
+    t0 = time.perf_counter()
+    while True:
+        cap = _frontiers(reaches)
+        table = parts.table(D, cap)
+        need = parts.radii(table, D, cap, bound)
+        if np.all(cap > need):
+            break
+        advance_all(reaches, need)
+    parts.spent += time.perf_counter() - t0
+    exact = not np.isfinite(cap).any()
+    table.bound = np.inf if exact else bound
+    if not exact:
+        # Doubling, whatever f the engine stopped at: every engine then sees the same tables.
+        table.widen = lambda f: _bounded(parts, D, reaches, 2 * bound if bound > 0 else f)
+    table.precompute_s = parts.spent
+    table.extra.update(bound=table.bound, radii=[round(float(c), 3) for c in cap])
+    return table
+
+
+def _frontiers(reaches: list) -> np.ndarray:
+    return np.array([r.frontier for r in reaches], dtype=np.float64)
 
 
 def _useful_moves(tables: LetterTables, counts: np.ndarray) -> tuple[_Moves, _Moves]:
@@ -147,11 +239,12 @@ def _per_target(moves: _Moves, targets: _Targets) -> _Moves:
     return chosen
 
 
-def _target_minima(D: np.ndarray, targets: _Targets) -> np.ndarray:
-    """``M[t, u]``: least ``D_u(y)`` over the nodes ``y`` of target ``t`` (0 for dense ``u``)."""
+def _target_minima(D: np.ndarray, cap: np.ndarray, targets: _Targets) -> np.ndarray:
+    """``M[t, u]``: least ``D_u(y)`` (capped) over the nodes ``y`` of target ``t`` (0 for dense ``u``)."""
     M = np.zeros((len(targets.row), len(targets.row)))
     for u in np.flatnonzero(targets.row >= 0):
-        M[:, u] = [D[targets.row[u]][nodes].min() for nodes in targets.nodes]
+        r = targets.row[u]
+        M[:, u] = [min(D[r][nodes].min(), cap[r]) for nodes in targets.nodes]
     return M
 
 
@@ -173,6 +266,38 @@ def _abstract_cost_to_go(tables: LetterTables, letter: _Moves, eps: _Moves, M: n
     reverse = arcs_graph(tables.n_states * L, heads[finite], tails[finite], cost[finite])
     goals = (np.flatnonzero(tables.accepting)[:, None] * L + p).ravel()
     return nearest(reverse, goals).reshape(tables.n_states, L)
+
+
+def _cost_to_come(
+    task: ProductTask, letter: _Moves, eps: _Moves, M: np.ndarray, at_start: np.ndarray, targets: _Targets
+) -> np.ndarray:
+    """``G[q]``: a lower bound on the cost of reaching PA state ``q`` at all, over the abstract graph.
+
+    The graph of :func:`_abstract_cost_to_go` run forwards, with one more "target",
+    the start node (``at_start[row]`` away from each target's nodes), where the
+    initial moves begin.
+    """
+    tables, lam = task.tables, task.lam
+    T = len(M)
+    start_row = np.zeros(T)
+    has_row = targets.row >= 0
+    start_row[has_row] = at_start[targets.row[has_row]]
+    Mx = np.vstack([M, start_row])  # from targets and from the start, to targets
+    P = T + 1
+    p = np.arange(P, dtype=np.int64)
+    tails = np.concatenate([(letter.src[:, None] * P + p).ravel(), (eps.src[:, None] * P + p).ravel()])
+    heads = np.concatenate([np.repeat(letter.dst * P + letter.letter, P), (eps.dst[:, None] * P + p).ravel()])
+    cost = np.concatenate(
+        [(Mx[:, letter.letter].T + lam * letter.weight[:, None]).ravel(), np.repeat(lam * eps.weight, P)]
+    )
+    dst, weight, _ = tables.step(tables.initial, int(task.node_letter[task.start]))
+    source = tables.n_states * P  # one more node: before the first move
+    tails = np.concatenate([tails, np.full(len(dst), source)])
+    heads = np.concatenate([heads, np.asarray(dst, dtype=np.int64) * P + T])
+    cost = np.concatenate([cost, lam * np.asarray(weight, dtype=np.float64)])
+    finite = np.isfinite(cost)
+    graph = arcs_graph(source + 1, tails[finite], heads[finite], cost[finite])
+    return nearest(graph, [source])[:source].reshape(tables.n_states, P).min(axis=1)
 
 
 def _epsilon_closure(tables: LetterTables, eps: _Moves, lam: float) -> np.ndarray:

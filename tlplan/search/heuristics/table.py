@@ -5,6 +5,7 @@ The compiled evaluation is :func:`tlplan.search.kernel.evaluate`.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -12,10 +13,14 @@ import numpy as np
 
 @dataclass
 class HeuristicTable:
-    """``h(x, q) = min(c0[q], min_j D[row_target[j], x] + row_const[j])`` over the rows ``j`` of ``q``.
+    """``h(x, q) = min(c0[q], min_j min(D[t_j, x], cap[t_j]) + row_const[j])``, ``t_j = row_target[j]``,
+    over the rows ``j`` of ``q``.
 
     The rows of PA state ``q`` are ``row_indptr[q]:row_indptr[q+1]``.  ``h = inf``
-    means ``(x, q)`` cannot reach acceptance; engines prune such states.
+    means ``(x, q)`` cannot reach acceptance; engines prune such states.  Row
+    ``t`` of ``D`` is exact up to ``cap[t]`` and only known to be at least
+    ``cap[t]`` beyond: a distance computed only as far as the search needs it
+    (``cap = inf``: computed everywhere).
 
     Attributes
     ----------
@@ -33,6 +38,16 @@ class HeuristicTable:
     precompute_s : float
     extra : dict
         Construction facts for reports (sizes, parameters).
+    cap : ndarray of float64, shape (n_targets,)
+        Default all ``inf``.
+    bound : float
+        The table guides as well as an uncapped one every state whose ``f``
+        stays within ``bound``.  An engine that would expand a state of larger
+        ``f`` stops first with ``limit="bound"`` (and ``extra["bound_f"]``), and
+        :func:`tlplan.search.solve` searches again with ``widen(f)``.
+    widen : callable, optional
+        ``widen(f) -> HeuristicTable``, the table for a bound above ``f``
+        (``None`` when ``bound`` is ``inf``).
     """
 
     name: str
@@ -45,6 +60,13 @@ class HeuristicTable:
     consistent: bool
     precompute_s: float = 0.0
     extra: dict = field(default_factory=dict)
+    cap: np.ndarray | None = None
+    bound: float = np.inf
+    widen: Callable[[float], HeuristicTable] | None = field(default=None, repr=False)
+
+    def __post_init__(self):
+        if self.cap is None:
+            self.cap = np.full(len(self.D), np.inf)
 
     @classmethod
     def constant(
@@ -76,12 +98,13 @@ class HeuristicTable:
         lo, hi = self.row_indptr[q], self.row_indptr[q + 1]
         best = float(self.c0[q])
         if hi > lo:
-            best = min(best, float(np.min(self.D[self.row_target[lo:hi], x] + self.row_const[lo:hi])))
+            rows = self.row_target[lo:hi]
+            best = min(best, float(np.min(np.minimum(self.D[rows, x], self.cap[rows]) + self.row_const[lo:hi])))
         return best
 
     def arrays(self) -> tuple:
         """The arrays the kernel reads, in :func:`tlplan.search.kernel.evaluate`'s order."""
-        return self.c0, self.row_indptr, self.row_target, self.row_const, self.D
+        return self.c0, self.row_indptr, self.row_target, self.row_const, self.D, self.cap
 
     @property
     def nbytes(self) -> int:
