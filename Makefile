@@ -5,7 +5,7 @@ BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 TSTAMP := $(VENV)/.installed-test
 
-.PHONY: run test lint bench bench-batch bench-startup install install-test mona clean
+.PHONY: run test lint bench bench-batch bench-startup bench-scale install install-test mona clean
 
 $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
@@ -55,6 +55,10 @@ bench-batch: $(TSTAMP)
 # First runs, cold and warm JIT cache (a few minutes): its section of docs/benchmarks.md.
 bench-startup: $(STAMP)
 	$(BIN)/tlplan bench --startup --output docs/benchmarks.md
+
+# phi1 on a USA-sized generated map (some 20 minutes, 1.4 GB + 2.3 GB of disk): docs/benchmarks-scale.md.
+bench-scale: $(STAMP)
+	$(BIN)/tlplan bench --scale --runs 2 --output docs/benchmarks-scale.md
 
 clean:
 	rm -rf $(VENV) .pytest_cache .hypothesis .mypy_cache

@@ -290,20 +290,59 @@ def warmup(check, quiet):
     " replaces its section of --output (make bench-startup: docs/benchmarks.md).",
 )
 @click.option(
+    "--scale",
+    "scale_only",
+    is_flag=True,
+    help="Instead: phi1 on a generated map the size of the DIMACS USA road network (1.4 GB of text, some"
+    " 10 GB of memory to generate), country-wide and local (make bench-scale: docs/benchmarks-scale.md).",
+)
+@click.option(
+    "--scale-nodes",
+    type=click.IntRange(min=10_000),
+    default=23_947_347,
+    show_default=True,
+    help="With --scale: nodes of the generated map (arcs in the USA graph's ratio).",
+)
+@click.option(
     "--runs",
     type=click.IntRange(min=1),
     default=3,
     show_default=True,
-    help="With --startup: fresh processes per measurement.",
+    help="With --startup or --scale: processes per measurement.",
 )
 @user_errors
-def bench(output, workdir, seed, names, city, osm_file, sweep, time_limit, nodes, batch_only, startup_only, runs):
+def bench(
+    output,
+    workdir,
+    seed,
+    names,
+    city,
+    osm_file,
+    sweep,
+    time_limit,
+    nodes,
+    batch_only,
+    startup_only,
+    scale_only,
+    scale_nodes,
+    runs,
+):
     """Measure the paper's Table I workloads with every engine and heuristic."""
     from rich.console import Console
 
     from tlplan.bench import run_bench
 
     console = Console(stderr=True)
+    if scale_only:
+        from tlplan.bench_scale import run_scale_bench
+        from tlplan.env.cache import default_cache_dir
+
+        text = run_scale_bench(
+            output, workdir or default_cache_dir() / "bench-scale", seed, scale_nodes, runs, time_limit, console.log
+        )
+        if output is None:
+            click.echo(text, nl=False)
+        return
     if startup_only:
         from tlplan.bench_startup import run_startup_bench
         from tlplan.env.cache import default_cache_dir

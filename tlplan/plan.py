@@ -362,6 +362,8 @@ def _stats(planning: Planning, result: SearchResult, peak_rss_mb: float | None) 
             "edges": (ts.n_arcs + ts.n_nodes) * len(pa.edges),
         },
     }
+    if "bound_rounds" in result.extra:  # the heuristic's distances were bounded (docs/heuristics.md)
+        stats["bound"] = {k: result.extra[k] for k in ("bound_rounds", "bound", "radii")}
     if peak_rss_mb is not None:
         stats["peak_rss_mb"] = round(peak_rss_mb, 1)
     return stats

@@ -58,3 +58,14 @@ def test_full_size_nyc_stand_in(tmp_path):
     write_dimacs(ts, tmp_path / "nyc.gr", tmp_path / "nyc.co")
     back = read_dimacs(tmp_path / "nyc.gr", tmp_path / "nyc.co")
     assert np.array_equal(back.indices, ts.indices)
+
+
+def test_lattice_neighbourhood_is_within_the_radius():
+    from tlplan.env.synthetic import lattice_neighbourhood
+
+    ts = road_network(2500, 7000, seed=4)
+    centre = 1275
+    near = lattice_neighbourhood(2500, centre, 500.0)
+    assert 40 < len(near) < 120 and centre in near
+    assert np.all(np.linalg.norm(ts.pos[near] - ts.pos[centre], axis=1) <= 500.0)
+    assert len(lattice_neighbourhood(2500, 0, 10.0)) == 0

@@ -105,3 +105,27 @@ def _jittered_positions(n: int, cols: int, rng: np.random.Generator) -> np.ndarr
     grid = np.column_stack([node % cols, node // cols]).astype(np.float64) * SPACING
     # Whole metres, as DIMACS coordinate files hold integers.
     return np.round(grid + rng.uniform(-0.3, 0.3, size=(n, 2)) * SPACING)
+
+
+#: The DIMACS USA road network (9th challenge, ``USA-road-d.USA``): nodes and arcs.
+USA_NODES, USA_ARCS = 23_947_347, 58_333_344
+
+
+def lattice_neighbourhood(n_nodes: int, centre: int, radius_m: float) -> np.ndarray:
+    """Nodes of :func:`road_network` (``n_nodes``) that lie within ``radius_m`` of node ``centre``
+    in a straight line, whatever the jitter: found from the lattice alone, without the graph.
+
+    Each node moves at most 30% of a block along each axis, so two nodes are at most
+    ``0.6 * sqrt(2)`` blocks further apart than their lattice places; only lattice
+    places within ``radius_m`` less that margin are returned.
+    """
+    cols = math.ceil(math.sqrt(n_nodes))
+    reach = radius_m / SPACING - 0.6 * math.sqrt(2)
+    if reach < 0:
+        return np.zeros(0, dtype=np.int64)
+    span = int(reach)
+    row, col = divmod(centre, cols)
+    dr, dc = np.meshgrid(np.arange(-span, span + 1), np.arange(-span, span + 1), indexing="ij")
+    inside = (dr**2 + dc**2 <= reach**2) & (0 <= row + dr) & (0 <= col + dc) & (col + dc < cols)
+    nodes = ((row + dr) * cols + (col + dc))[inside]
+    return np.sort(nodes[nodes < n_nodes]).astype(np.int64)

@@ -103,7 +103,8 @@ def solve(
     result.expanded, result.pushed, result.runtime_s = expanded, pushed, searched
     if "bound" in table.extra:
         bound = table.bound if np.isfinite(table.bound) else None  # JSON has no infinity
-        result.extra.update(bound_rounds=rounds, bound=bound, radii=table.extra["radii"])
+        radii = [r if np.isfinite(r) else None for r in table.extra["radii"]]  # None: the whole map
+        result.extra.update(bound_rounds=rounds, bound=bound, radii=radii)
     result.precompute_s = table.precompute_s
     result.runtime_s += table.precompute_s
     result.extra["heuristic"] = table.name
