@@ -136,6 +136,8 @@ def report(runs, warm_s: float, command: str, machine: str, seed: int, n_nodes: 
         "- every row is one whole `tlplan solve` process; `runtime s` is precompute + search"
         " with the graph already loaded, `wall s` the whole process",
         "- campaigns (`tlplan batch`) are measured apart, by `tlplan bench --batch`: [batch-benchmarks.md](batch-benchmarks.md)",
+        "- continental maps (φ1 on a USA-sized DIMACS graph) are measured apart, by `tlplan bench --scale`:"
+        " [benchmarks-scale.md](benchmarks-scale.md)",
         "",
         "## Targets",
         "",
