@@ -90,7 +90,7 @@ def solve(
     watch.exclude(table.extra.get("jit_s", 0.0))
     result = ENGINES[engine](task, table, watch)
     expanded, pushed, searched, rounds = result.expanded, result.pushed, result.runtime_s, 1
-    while result.limit == "bound":
+    while result.limit == "bound" and table.widen is not None:
         # The search went past the distances the heuristic has: widen them and search again.
         table = table.widen(result.extra["bound_f"])
         result = ENGINES[engine](task, table, watch)

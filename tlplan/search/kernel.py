@@ -262,8 +262,14 @@ def compile_kernel() -> bool:
     sizes[2:] = 0
     lengths = {0: 2, 3: 1, 4: 2, 8: 2, 12: 1}  # one node, one PA state, one letter, no arcs, no moves
     prob: tuple[np.ndarray, ...] = tuple(np.zeros(lengths.get(i, 0), dtype=d) for i, d in enumerate(PROBLEM_DTYPES))
-    heur = (np.zeros(1), np.zeros(2, dtype=np.int64), np.zeros(0, dtype=np.int64), np.zeros(0), np.zeros((0, 1)))
-    heur += (np.zeros(0),)
+    heur = (
+        np.zeros(1),
+        np.zeros(2, dtype=np.int64),
+        np.zeros(0, dtype=np.int64),
+        np.zeros(0),
+        np.zeros((0, 1)),
+        np.zeros(0),
+    )
     store = kernel_init(prob, heur, sizes, 1.0, _new_store(1), np.int64(0))
     kernel_step(prob, heur, sizes, 1.0, store, np.int64(0), np.inf)
     return compiled_now(kernel_init, kernel_step)

@@ -60,7 +60,8 @@ class Search:
             [(views[targets[j]], caps[targets[j]], consts[j]) for j in range(lo, hi)]
             for lo, hi in zip(bounds, bounds[1:])
         ]
-        self.bound, self.bound_f = float(h.bound), None
+        self.bound = float(h.bound)
+        self.bound_f: float | None = None
         self.index: dict[int, int] = {}  # state -> entry
         self.ent_state: list[int] = []
         self.ent_g: list[float] = []

@@ -60,12 +60,12 @@ class HeuristicTable:
     consistent: bool
     precompute_s: float = 0.0
     extra: dict = field(default_factory=dict)
-    cap: np.ndarray | None = None
+    cap: np.ndarray = field(default_factory=lambda: np.zeros(0))
     bound: float = np.inf
     widen: Callable[[float], HeuristicTable] | None = field(default=None, repr=False)
 
     def __post_init__(self):
-        if self.cap is None:
+        if self.cap.size == 0 and len(self.D):
             self.cap = np.full(len(self.D), np.inf)
 
     @classmethod
