@@ -20,13 +20,7 @@ specification automaton) -> ``search`` (engines and heuristics) -> ``plan``
 from __future__ import annotations
 
 import importlib
-from importlib.metadata import PackageNotFoundError, version
 from typing import TYPE_CHECKING, Any
-
-try:
-    __version__ = version("tlplan")
-except PackageNotFoundError:  # running from a source tree that was never installed
-    __version__ = "0+unknown"
 
 #: Public name -> the module that defines it.
 _EXPORTS = {
@@ -91,13 +85,26 @@ if TYPE_CHECKING:
 
 
 def __getattr__(name: str) -> Any:
-    module = _EXPORTS.get(name)
-    if module is None:
+    value: Any
+    if name == "__version__":
+        value = _version()
+    elif name in _EXPORTS:
+        imported = importlib.import_module(_EXPORTS[name])
+        value = imported if name == "settings" else getattr(imported, name)
+    else:
         raise AttributeError(f"module 'tlplan' has no attribute {name!r}")
-    imported = importlib.import_module(module)
-    value = imported if name == "settings" else getattr(imported, name)
     globals()[name] = value
     return value
+
+
+def _version() -> str:
+    """pyproject.toml's version, as installed (read on first use: looking it up takes a while)."""
+    from importlib.metadata import PackageNotFoundError, version
+
+    try:
+        return version("tlplan")
+    except PackageNotFoundError:  # a source tree that was never installed
+        return "0+unknown"
 
 
 def __dir__() -> list[str]:
