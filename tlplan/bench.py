@@ -347,9 +347,10 @@ def run_bench(
     command = "tlplan bench " + " ".join(sys.argv[2:]) if sys.argv[1:2] == ["bench"] else "tlplan bench"
     text = report(runs, warm, command=command, machine=_machine(), seed=seed, n_nodes=n_nodes)
     if output is not None:
+        from tlplan.bench_startup import carry_section
         from tlplan.report.output import write_atomic
 
-        write_atomic(output, text)
+        write_atomic(output, carry_section(output, text))
     return text
 
 

@@ -176,5 +176,13 @@ def replace_section(document: str, text: str) -> str:
     return (document.rstrip() + "\n\n" if document.strip() else "") + block
 
 
+def carry_section(output: Path, text: str) -> str:
+    """``text`` (a whole new report) with the startup section of the report at ``output`` kept, if it has one."""
+    old = output.read_text() if output.exists() else ""
+    if BEGIN not in old or END not in old:
+        return text
+    return replace_section(text, old.split(BEGIN, 1)[1].split(END, 1)[0].strip() + "\n")
+
+
 def _command() -> str:
     return "tlplan bench " + " ".join(sys.argv[2:]) if sys.argv[1:2] == ["bench"] else "tlplan bench --startup"

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from tlplan.bench_startup import BEGIN, END, replace_section
+from tlplan.bench_startup import BEGIN, END, carry_section, replace_section
 
 
 def test_startup_bench_writes_its_section_into_the_report(tlplan, tmp_path):
@@ -23,3 +23,10 @@ def test_a_section_is_replaced_in_place():
     doc = replace_section("# B\n\nbefore\n", "## S\nold\n") + "after\n"
     again = replace_section(doc, "## S\nnew\n")
     assert again == f"# B\n\nbefore\n\n{BEGIN}\n## S\nnew\n{END}\nafter\n"
+
+
+def test_a_regenerated_report_keeps_the_section(tmp_path):
+    report = tmp_path / "benchmarks.md"
+    report.write_text(replace_section("# Old Table I\n", "## S\nmeasured\n"))
+    assert carry_section(report, "# New Table I\n") == f"# New Table I\n\n{BEGIN}\n## S\nmeasured\n{END}\n"
+    assert carry_section(tmp_path / "none.md", "# New\n") == "# New\n"

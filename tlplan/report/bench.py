@@ -138,6 +138,8 @@ def report(runs, warm_s: float, command: str, machine: str, seed: int, n_nodes: 
         "- campaigns (`tlplan batch`) are measured apart, by `tlplan bench --batch`: [batch-benchmarks.md](batch-benchmarks.md)",
         "- continental maps (φ1 on a USA-sized DIMACS graph) are measured apart, by `tlplan bench --scale`:"
         " [benchmarks-scale.md](benchmarks-scale.md)",
+        "- first runs, with an empty and a warm JIT cache, by `tlplan bench --startup`:"
+        " [its section](#start-up-cold-and-warm-jit-cache) at the end (kept when this report is regenerated)",
         "",
         "## Targets",
         "",
