@@ -121,9 +121,9 @@ class RelaxedAutomaton:
         if rule is None:
             return letter
         if rule.kind == "deletion":
-            return frozenset({rule.from_prop})
-        edited = letter - {rule.to_prop}
-        return edited | {rule.from_prop} if rule.kind == "substitution" else edited
+            return frozenset(rule.props)  # {a}
+        *wanted, offered = rule.props  # substitution a -> b: (a, b); insertion ~ -> b: (b,)
+        return (letter - {offered}) | set(wanted)
 
     def d_min(self) -> np.ndarray:
         """Fewest PA edges (epsilon edges count) from each state to acceptance.
@@ -202,9 +202,9 @@ def _explore(dfa: DFA, wfse: WFSE) -> tuple[list[tuple[str, int]], list[tuple]]:
             continue  # a plan ends at its first accepting state: edits there are never used
         for t in edits_from[z]:
             if t.rule.kind == "deletion":
-                s2 = dfa.step(s, {t.rule.from_prop})
-                if s2 is not None and (t.dst, s2) != (z, s):
-                    add(src, t.dst, s2, TRUE, t.rule.cost, True, t.rule)
+                after = dfa.step(s, set(t.rule.props))  # a deletion reads its {a}
+                if after is not None and (t.dst, after) != (z, s):
+                    add(src, t.dst, after, TRUE, t.rule.cost, True, t.rule)
                 continue
             for g, s2 in dfa.out(s):
                 edited = guards.edited(g, t.rule)
@@ -224,8 +224,8 @@ class _EditedGuards:
         key = (guard, rule)
         r = self._memo.get(key)
         if r is None:
-            b = rule.to_prop
-            fixed = {b: False} if rule.kind == "insertion" else {b: False, rule.from_prop: True}
+            *wanted, b = rule.props  # the robot's b; a substitution's a
+            fixed = {b: False, **{a: True for a in wanted}}
             r = self._memo[key] = self.bdd.apply_and(self.bdd.var(b), self.bdd.restrict(guard, fixed))
         return r
 
