@@ -62,17 +62,24 @@ class ScaleRun:
 
 def scale_graph(workdir: Path, seed: int, n_nodes: int, progress) -> tuple[Path, Path]:
     """The USA-sized DIMACS files (arcs in the USA graph's ratio), generated once per seed and size."""
-    from tlplan.env.dimacs import write_dimacs
-    from tlplan.env.synthetic import USA_ARCS, USA_NODES, road_network
+    from tlplan.env.synthetic import USA_ARCS, USA_NODES
 
     n_arcs = USA_ARCS if n_nodes == USA_NODES else round(n_nodes * USA_ARCS / USA_NODES)
     gr, co = workdir / f"usa-{n_nodes}-{seed}.gr", workdir / f"usa-{n_nodes}-{seed}.co"
     if not (gr.exists() and co.exists()):
-        progress(f"generating the {n_nodes:,}-node, {n_arcs:,}-arc graph (seed {seed})")
-        ts = road_network(n_nodes, n_arcs, seed=seed)
-        progress("writing it as DIMACS")
-        write_dimacs(ts, gr, co, comment=f"tlplan synthetic road network, {n_nodes} nodes, seed {seed}")
+        progress(f"generating the {n_nodes:,}-node, {n_arcs:,}-arc graph (seed {seed}) and writing it as DIMACS")
+        # In a process of its own: a child inherits its parent's peak RSS, which would be the generator's.
+        args = [str(gr), str(co), str(n_nodes), str(n_arcs), str(seed)]
+        subprocess.run([sys.executable, "-m", "tlplan.bench_scale", *args], check=True)
     return gr, co
+
+
+def _write_graph(gr: str, co: str, n_nodes: str, n_arcs: str, seed: str) -> None:
+    from tlplan.env.dimacs import write_dimacs
+    from tlplan.env.synthetic import road_network
+
+    ts = road_network(int(n_nodes), int(n_arcs), seed=int(seed))
+    write_dimacs(ts, Path(gr), Path(co), comment=f"tlplan synthetic road network, {n_nodes} nodes, seed {seed}")
 
 
 def scale_problems(gr: Path, co: Path, n_nodes: int, workdir: Path, seed: int) -> dict[str, Path]:
@@ -139,3 +146,7 @@ def _remove_tree(folder: Path) -> None:
     import shutil
 
     shutil.rmtree(folder, ignore_errors=True)
+
+
+if __name__ == "__main__":
+    _write_graph(*sys.argv[1:])

@@ -48,7 +48,9 @@ class Search:
         self.steps = _moves(t.step_indptr, t.step_dst, t.step_weight, t.step_edge)
         self.eps = _moves(t.eps_indptr, t.eps_dst, t.eps_weight, t.eps_edge)
         self.accepting = t.accepting.tolist()
-        self.indptr, self.node_letter = task.ts.indptr.tolist(), task.node_letter.tolist()
+        # memoryviews, not lists: indexing gives Python ints as fast, and a continental map is not copied
+        self.indptr = np.ascontiguousarray(task.ts.indptr, dtype=np.int64).data
+        self.node_letter = np.ascontiguousarray(task.node_letter, dtype=np.int32).data
         self.indices, self.weights = task.ts.indices, task.ts.weights
         self.c0 = np.asarray(h.c0, dtype=np.float64).tolist()
         D = np.ascontiguousarray(h.D, dtype=np.float64)
