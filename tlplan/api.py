@@ -92,7 +92,14 @@ def search(
     return Plan.from_search(planning, result, engine, peak_rss_mb())
 
 
-def verify(problem: Problem | str | Path | None, plan: Plan | Mapping[str, Any], *, cache_dir=None) -> Verdict:
+def verify(
+    problem: Problem | str | Path | None,
+    plan: Plan | Mapping[str, Any],
+    *,
+    cache_dir=None,
+    use_cache: bool = False,
+    file: str = "plan",
+) -> Verdict:
     """Re-check a plan against its problem, independently of the search (``tlplan verify``).
 
     The trajectory must follow the environment from the start, every relaxation
@@ -106,16 +113,27 @@ def verify(problem: Problem | str | Path | None, plan: Plan | Mapping[str, Any],
         (it knows its environment).
     plan : Plan or dict
         A :class:`Plan` or a ``tlplan solve`` document.
+    cache_dir, use_cache
+        The environment is built from its source files unless ``use_cache``
+        (then read from the graph cache in ``cache_dir``, as ``solve`` does).
+    file : str
+        The plan's name in messages about malformed fields.
 
     Returns
     -------
     Verdict
         True when valid; else ``reason`` names the first violation.
+
+    Raises
+    ------
+    SolutionError
+        A malformed plan: ``file: key.path: expected ..., got ...``.
     """
     from tlplan.planner import build_specification, load_env
-    from tlplan.verification import Violation, verify_plan
+    from tlplan.verification import Violation, check_document, verify_plan
 
     doc = plan.to_dict() if isinstance(plan, Plan) else dict(plan)
+    check_document(doc, file)
     if problem is None:
         planning = plan._planning if isinstance(plan, Plan) else None
         if planning is None:
@@ -123,9 +141,9 @@ def verify(problem: Problem | str | Path | None, plan: Plan | Mapping[str, Any],
         ts, dfa, wfse, lam = planning.ts, planning.dfa, planning.wfse, planning.task.lam
     else:
         problem = as_problem(problem)
-        ts = load_env(problem, _path(cache_dir))
+        ts = load_env(problem, _path(cache_dir), use_cache=use_cache)
         dfa, wfse = build_specification(problem)  # verify needs no product automaton
-        lam = doc.get("lambda", problem.lam)
+        lam = problem.lam if doc.get("lambda") is None else doc["lambda"]
     try:
         verify_plan(ts, dfa, wfse, float(lam), doc)
     except Violation as violation:

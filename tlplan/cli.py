@@ -3,37 +3,115 @@
 JSON goes to stdout, human summaries to stderr.  Exit status
 (:mod:`tlplan.settings`): 0 solved (or verified), 1 a plan that fails
 ``verify`` (``batch``: some cell failed), 2 bad input, 3 infeasible, 4 a limit
-was reached, 130 interrupted.
+was reached, 5 an output could not be written, 130 interrupted (SIGINT), 143
+terminated (SIGTERM).  See docs/reliability.md.
 """
 
 from __future__ import annotations
 
 import functools
+import math
 import sys
 import warnings
 from pathlib import Path
 
 import click
 
-from tlplan.errors import TlplanError
-from tlplan.settings import DEFAULT_ENGINE, DEFAULT_GAMMA, DEFAULT_LAMBDA, ENGINES, EXIT_INTERRUPT, HEURISTICS
+from tlplan import guard
+from tlplan.errors import LimitError, TlplanError
+from tlplan.settings import (
+    DEFAULT_ENGINE,
+    DEFAULT_GAMMA,
+    DEFAULT_LAMBDA,
+    ENGINES,
+    EXIT_INPUT,
+    EXIT_INTERRUPT,
+    EXIT_LIMIT,
+    HEURISTICS,
+)
 
 
 def user_errors(command):
-    """Turn user mistakes into a message and exit 2, and Ctrl-C into exit 130 — never a traceback."""
+    """Turn user mistakes and faults of the machine into a one-line message and
+    an exit status (see the module docstring) — never a traceback."""
 
     @functools.wraps(command)
     def wrapper(*args, **kwargs):
+        guard.install_signal_handlers()
+        warnings.showwarning = _one_line_warning
         try:
             return command(*args, **kwargs)
-        except TlplanError as err:
-            click.echo(f"error: {err}", err=True)
-            sys.exit(err.exit_code)
-        except KeyboardInterrupt:
-            click.echo("interrupted", err=True)
-            sys.exit(EXIT_INTERRUPT)
+        except Exception as err:  # noqa: BLE001 - classified below, re-raised if it is a bug
+            _exit_for(err)
+            raise
+        except KeyboardInterrupt as err:
+            _exit_for(err)
 
     return wrapper
+
+
+def _exit_for(err: BaseException) -> None:
+    """Print the message of ``err`` and exit, if it is a user's mistake, a limit,
+    a signal or a fault of the machine (also when compiled code wrapped it)."""
+    cause = _cause(err)
+    if isinstance(cause, KeyboardInterrupt):
+        click.echo("interrupted", err=True)
+        sys.exit(getattr(cause, "exit_code", EXIT_INTERRUPT))
+    if isinstance(cause, LimitError):
+        click.echo(str(cause), err=True)
+        sys.exit(cause.exit_code)
+    if isinstance(cause, TlplanError):
+        click.echo(f"error: {cause}", err=True)
+        sys.exit(cause.exit_code)
+    if isinstance(cause, MemoryError):
+        click.echo("error: out of memory (try a smaller problem or --memory-limit)", err=True)
+        sys.exit(EXIT_LIMIT)
+    if isinstance(cause, RecursionError):
+        click.echo("error: the input is nested too deeply", err=True)
+        sys.exit(EXIT_INPUT)
+
+
+def _one_line_warning(message, category, filename, lineno, file=None, line=None) -> None:
+    click.echo(f"warning: {message}", err=True)
+
+
+def _cause(err: BaseException) -> BaseException:
+    """``err``, or the signal or limit inside it: an exception raised while numba's
+    dispatcher returns surfaces as a ``SystemError`` whose context is the real one."""
+    seen = err
+    while seen is not None:
+        if isinstance(seen, (KeyboardInterrupt, LimitError)):
+            return seen
+        seen = seen.__cause__ or seen.__context__
+    return err
+
+
+class Finite(click.ParamType):
+    """A finite float within ``[min, max]`` (``nan`` and ``inf`` refused)."""
+
+    name = "float"
+
+    def __init__(self, min: float | None = None, max: float | None = None):
+        self.min, self.max = min, max
+
+    def convert(self, value, param, ctx):
+        if isinstance(value, (int, float)) and not isinstance(value, bool):
+            number = float(value)
+        else:
+            try:
+                number = float(value)
+            except (TypeError, ValueError):
+                self.fail(f"{value!r} is not a number", param, ctx)
+        if not math.isfinite(number):
+            self.fail(f"{value!r} is not a finite number", param, ctx)
+        if (self.min is not None and number < self.min) or (self.max is not None and number > self.max):
+            bounds = f">= {self.min:g}" if self.max is None else f"in [{self.min:g}, {self.max:g}]"
+            self.fail(f"{value!r} is not {bounds}", param, ctx)
+        return number
+
+
+#: An output option's value: a file name, or ``-`` for stdout (checked by report/output.py).
+OUTPUT = click.Path(path_type=str, allow_dash=True)
 
 
 def cache_option(command):
@@ -42,6 +120,16 @@ def cache_option(command):
         type=click.Path(file_okay=False, path_type=Path),
         default=None,
         help="Where converted graphs are cached (default $XDG_CACHE_HOME/tlplan or ~/.cache/tlplan).",
+    )(command)
+
+
+def max_states_option(command):
+    return click.option(
+        "--max-states",
+        type=click.IntRange(min=1),
+        default=guard.DEFAULT_MAX_STATES,
+        show_default=True,
+        help="Stop (exit 4) when the DFA or the relaxed automaton would have more states.",
     )(command)
 
 
@@ -64,28 +152,32 @@ def search_options(command):
         ),
         click.option(
             "--gamma",
-            type=click.FloatRange(min=0),
+            type=Finite(min=0),
             default=None,
             help=f"Scale of the paper heuristic (default: the problem's gamma:, else {DEFAULT_GAMMA:g}).",
         ),
         click.option(
             "--lambda",
             "lam",
-            type=click.FloatRange(min=0),
+            type=Finite(min=0),
             default=None,
             help="Weight of the relaxation penalty in J = travel + lambda*penalty "
             f"(default: the problem's lambda:, else {DEFAULT_LAMBDA:g}).",
         ),
         click.option(
-            "--time-limit", type=click.FloatRange(min=0), default=None, help="Stop after S seconds of search."
+            "--time-limit",
+            type=Finite(min=0),
+            default=None,
+            help="Stop after S seconds of the whole run (loading, automata, precomputation, search).",
         ),
         click.option("--max-expanded", type=click.IntRange(min=0), default=None, help="Stop after N expansions."),
         click.option(
             "--memory-limit",
-            type=click.FloatRange(min=1),
+            type=Finite(min=1),
             default=None,
-            help="Stop when the search has taken MB of memory (its arrays, or the growth of the process).",
+            help="Stop when the run has taken MB of memory (the growth of the process, or the search's arrays).",
         ),
+        max_states_option,
         cache_option,
     ]
     for option in reversed(options):
@@ -116,15 +208,15 @@ def _show_warning(message, category, filename, lineno, file=None, line=None):
 @click.option(
     "-o",
     "--output",
-    type=click.Path(dir_okay=False, path_type=Path),
+    type=OUTPUT,
     default=None,
     help="Write the JSON here (atomically) instead of stdout.",
 )
 @click.option(
     "--geojson",
-    type=click.Path(dir_okay=False, path_type=Path),
+    type=OUTPUT,
     default=None,
-    help="Also write the trajectory and labelled nodes as GeoJSON (OSM/GraphML problems).",
+    help="Also write the trajectory and labelled nodes as GeoJSON (OSM/GraphML problems); - for stdout.",
 )
 @click.option("-q", "--quiet", is_flag=True, help="No summary or warnings on stderr.")
 @user_errors
@@ -137,12 +229,13 @@ def solve(
     time_limit,
     max_expanded,
     memory_limit,
+    max_states,
     cache_dir,
     output,
     geojson,
     quiet,
 ):
-    """Solve PROBLEM_FILE and print the plan as JSON."""
+    """Solve PROBLEM_FILE (- for stdin) and print the plan as JSON."""
     from tlplan.commands import solve_command
 
     code = solve_command(
@@ -154,6 +247,7 @@ def solve(
         time_limit=time_limit,
         max_expanded=max_expanded,
         memory_limit=memory_limit,
+        max_states=max_states,
         cache_dir=cache_dir,
         output=output,
         geojson=geojson,
@@ -179,30 +273,38 @@ def solve(
     show_default=True,
     help="Translate with tlplan's own translator or with Spot (when `import spot` works).",
 )
+@max_states_option
 @user_errors
-def automaton(formula, rules, fmt, backend):
+def automaton(formula, rules, fmt, backend, max_states):
     """Print the DFA of FORMULA, or the relaxed specification automaton when rules are given."""
     from tlplan.commands import automaton_command
+    from tlplan.report.output import write_stdout
 
-    click.echo(automaton_command(formula, list(rules), fmt, backend), nl=False)
+    write_stdout(automaton_command(formula, list(rules), fmt, backend, max_states))
 
 
 @main.command()
 @click.argument("problem_file", type=click.Path(dir_okay=False, path_type=Path))
 @click.argument("solution_file", type=click.Path(dir_okay=False, path_type=Path))
 @cache_option
+@click.option(
+    "--use-cache",
+    is_flag=True,
+    help="Read the environment from the graph cache that solve uses (default: rebuild it from its source files).",
+)
 @click.option("-q", "--quiet", is_flag=True, help="Print nothing when the plan is valid.")
 @user_errors
-def verify(problem_file, solution_file, cache_dir, quiet):
+def verify(problem_file, solution_file, cache_dir, use_cache, quiet):
     """Re-check the plan in SOLUTION_FILE against PROBLEM_FILE, independently of the search.
 
     Exit 0 when the trajectory follows the environment from the start, every
-    relaxation is an allowed rule, the DFA accepts the spec word and the costs
-    add up; exit 1 with the first violation otherwise.
+    relaxation is an allowed rule at its stated cost, the DFA accepts the spec
+    word and the costs add up; exit 1 with the first lie otherwise, exit 2 for a
+    malformed plan (with the key path).  Either file may be - (stdin).
     """
     from tlplan.commands import verify_command
 
-    sys.exit(verify_command(problem_file, solution_file, cache_dir, quiet))
+    sys.exit(verify_command(problem_file, solution_file, cache_dir, quiet, use_cache=use_cache))
 
 
 @main.command()
@@ -229,7 +331,7 @@ def warmup(check, quiet):
 @main.command()
 @click.option(
     "--output",
-    type=click.Path(dir_okay=False, path_type=Path),
+    type=OUTPUT,
     default=None,
     help="Write the Markdown report here (make bench: docs/benchmarks.md); else stdout.",
 )
@@ -263,7 +365,7 @@ def warmup(check, quiet):
 )
 @click.option(
     "--time-limit",
-    type=click.FloatRange(min=1),
+    type=Finite(min=1),
     default=300,
     show_default=True,
     help="Search time limit of each run, seconds.",
@@ -331,7 +433,10 @@ def bench(
     from rich.console import Console
 
     from tlplan.bench import run_bench
+    from tlplan.report.output import check_outputs, is_stdout, write_stdout
 
+    check_outputs({"--output": output})
+    output = None if output is None or is_stdout(output) else Path(output)
     console = Console(stderr=True)
     if scale_only:
         from tlplan.bench_scale import run_scale_bench
@@ -368,7 +473,7 @@ def bench(
             output, workdir or default_cache_dir() / "bench", seed, nodes, time_limit, progress=console.log
         )
         if output is None:
-            click.echo(text, nl=False)
+            write_stdout(text)
         return
     text = run_bench(
         output,
@@ -383,7 +488,7 @@ def bench(
         osm_file=osm_file,
     )
     if output is None:
-        click.echo(text, nl=False)
+        write_stdout(text)
 
 
 def report_options(command):
@@ -399,23 +504,23 @@ def report_options(command):
         click.option(
             "--lambda",
             "lam",
-            type=click.FloatRange(min=0),
+            type=Finite(min=0),
             default=None,
             help=f"Weight of the relaxation penalty (default: the problem's lambda:, else {DEFAULT_LAMBDA:g}).",
         ),
         click.option(
             "--csv",
             "csv_file",
-            type=click.Path(dir_okay=False, path_type=Path),
+            type=OUTPUT,
             default=None,
-            help="Also write the rows as CSV here.",
+            help="Also write the rows as CSV here (- for stdout, instead of the JSON rows).",
         ),
         click.option(
             "--plot",
             "plot_file",
-            type=click.Path(dir_okay=False, path_type=Path),
+            type=OUTPUT,
             default=None,
-            help="Also draw cost, runtime and nodes expanded as a PNG here.",
+            help="Also draw cost, runtime and nodes expanded as a PNG here (- for stdout, instead of the JSON rows).",
         ),
         click.option(
             "--workers",
@@ -471,9 +576,9 @@ def sweep_gamma(problem_file, gammas, engine, lam, csv_file, plot_file, workers,
 @click.option(
     "-o",
     "--output",
-    type=click.Path(dir_okay=False, path_type=Path),
+    type=OUTPUT,
     required=True,
-    help="The figure to write: .png, .pdf or .svg (the format follows the extension).",
+    help="The figure to write: .png, .pdf or .svg (the format follows the extension; - for a PNG on stdout).",
 )
 @click.option(
     "--extent",
@@ -505,9 +610,7 @@ def study():
     metavar="LIST",
     help="random_labels seeds: comma-separated integers and start:stop:step ranges, e.g. 1:20:1.",
 )
-@click.option(
-    "--gamma", type=click.FloatRange(min=0), default=4, show_default=True, help="Scale of the paper heuristic."
-)
+@click.option("--gamma", type=Finite(min=0), default=4, show_default=True, help="Scale of the paper heuristic.")
 @report_options
 @user_errors
 def study_random_labels(problem_file, seeds, gamma, engine, lam, csv_file, plot_file, workers, cache_dir, quiet):
@@ -539,9 +642,7 @@ def study_random_labels(problem_file, seeds, gamma, engine, lam, csv_file, plot_
     metavar="LIST",
     help="Grid sides N (an N x N grid each): comma-separated integers and ranges, e.g. 5,10,20:170:30.",
 )
-@click.option(
-    "--gamma", type=click.FloatRange(min=0), default=10, show_default=True, help="Scale of the paper heuristic."
-)
+@click.option("--gamma", type=Finite(min=0), default=10, show_default=True, help="Scale of the paper heuristic.")
 @report_options
 @user_errors
 def study_env_size(problem_file, sizes, gamma, engine, lam, csv_file, plot_file, workers, cache_dir, quiet):
@@ -589,9 +690,7 @@ def study_env_size(problem_file, sizes, gamma, engine, lam, csv_file, plot_file,
     help="Run on a running Dask cluster (see `dask scheduler`, `dask worker`) instead of a local one.",
 )
 @click.option("--retry-failed", is_flag=True, help="Run again the recorded cells whose status is error or limit.")
-@click.option(
-    "--time-limit", type=click.FloatRange(min=0), default=None, help="Search time limit of every cell, seconds."
-)
+@click.option("--time-limit", type=Finite(min=0), default=None, help="Search time limit of every cell, seconds.")
 @cache_option
 @click.option("-q", "--quiet", is_flag=True, help="No progress bar, summary or warnings on stderr.")
 @user_errors

@@ -54,46 +54,86 @@ def solve_command(
     time_limit,
     max_expanded,
     memory_limit,
+    max_states=None,
     cache_dir,
     output,
     geojson,
     quiet,
 ) -> int:
-    """``tlplan solve``: one problem, one search, the JSON document out."""
+    """``tlplan solve``: one problem, one search, the JSON document out.
+
+    The outputs are checked before any work; ``time_limit`` and ``memory_limit``
+    cover the whole run, and a limit reached before the search (or an automaton
+    larger than ``max_states``) still gives a document with status ``limit``.
+    """
     from tlplan.api import search
+    from tlplan.errors import LimitError
+    from tlplan.guard import RunBudget
     from tlplan.planner import build
-    from tlplan.report.output import emit
-    from tlplan.report.solution import dumps
-    from tlplan.search.limits import Limits
+    from tlplan.report.output import check_outputs, emit
+    from tlplan.report.solution import dumps, limit_document
 
+    check_outputs({"-o": output, "--geojson": geojson}, stdout_default="-o")
+
+    check_outputs({"-o": output, "--geojson": geojson}, stdout_default="-o")
     show_notices(quiet)
-    planning = build(load(problem_file, lam, quiet), cache_dir)
-    if geojson is not None:  # refused before the search, not after it
-        from tlplan.report.geojson import check_geographic
+    problem = None
+    with RunBudget(time_limit, memory_limit) as budget:
+        try:
+            problem = load(problem_file, lam, quiet)
+            planning = build(problem, cache_dir, max_states=max_states)
+            if geojson is not None:  # refused before the search, not after it
+                from tlplan.report.geojson import check_geographic
 
-        check_geographic(planning.ts)
-    limits = Limits(time_s=time_limit, max_expanded=max_expanded, memory_mb=memory_limit)
-    plan = search(planning, heuristic=heuristic, engine=engine, gamma=gamma, limits=limits)
+                check_geographic(planning.ts)
+            limits = budget.search_limits(max_expanded)
+            plan = search(planning, heuristic=heuristic, engine=engine, gamma=gamma, limits=limits)
+        except LimitError as err:
+            name = problem.name if problem is not None else Path(problem_file).stem
+            lam_used = problem.lam if problem is not None else lam
+            emit(dumps(limit_document(name, err.limit, heuristic, engine, gamma, lam_used, peak_rss_mb())), output)
+            if not quiet:
+                print(err, file=sys.stderr)
+            return STATUS_EXIT["limit"]
     doc = plan.to_dict()
     emit(dumps(doc), output)
     if geojson is not None:
         from tlplan.report.geojson import write_geojson
 
         write_geojson(planning, doc, geojson)
-    if not quiet and sys.stderr.isatty():
+    if not quiet and sys.stderr is not None and sys.stderr.isatty():
         from tlplan.report.table import print_summary
 
         print_summary(doc)
     return STATUS_EXIT[plan.status]
 
 
-def verify_command(problem_file: Path, solution_file: Path, cache_dir, quiet: bool) -> int:
-    """``tlplan verify``: re-check a plan independently of the search; 0 valid, 1 not."""
-    from tlplan.api import verify
+def verify_command(problem_file: Path, solution_file: Path, cache_dir, quiet: bool, use_cache: bool = False) -> int:
+    """``tlplan verify``: re-check a plan independently of the search; 0 valid, 1 not (2: malformed).
 
+    Unless ``use_cache``, the environment is built from its source files, not
+    read from the graph cache ``solve`` used, so a wrong cache cannot vouch for itself.
+    """
+    from tlplan.api import verify
+    from tlplan.errors import SolutionError
+    from tlplan.inputs import is_stdin
+
+    if is_stdin(problem_file) and is_stdin(solution_file):
+        raise SolutionError("only one of the problem and the solution can be read from stdin (-)")
+
+    Unless ``use_cache``, the environment is built from its source files, not
+    read from the graph cache ``solve`` used, so a wrong cache cannot vouch for itself.
+    """
+    from tlplan.errors import SolutionError
+    from tlplan.inputs import is_stdin
+    from tlplan.planner import build_specification, load_env
+    from tlplan.verify import Violation, check_document, verify_plan
+
+    if is_stdin(problem_file) and is_stdin(solution_file):
+        raise SolutionError("only one of the problem and the solution can be read from stdin (-)")
     problem = load(problem_file, None, quiet=True)
     doc = read_solution(solution_file)
-    verdict = verify(problem, doc, cache_dir=cache_dir)
+    verdict = verify(problem, doc, cache_dir=cache_dir, use_cache=use_cache, file=str(solution_file))
     if not verdict:
         print(f"invalid: {verdict.reason}", file=sys.stderr)
         return EXIT_INVALID
@@ -102,7 +142,9 @@ def verify_command(problem_file: Path, solution_file: Path, cache_dir, quiet: bo
     return EXIT_OK
 
 
-def automaton_command(formula_text: str, rules: Sequence[str], fmt: str, backend: str = "native") -> str:
+def automaton_command(
+    formula_text: str, rules: Sequence[str], fmt: str, backend: str = "native", max_states: int | None = None
+) -> str:
     """What ``tlplan automaton`` prints: the DFA of ``formula_text``, or with
     ``rules`` (``"a->b:5"``, ``"a->~:12"``, ``"~->b:3"``) the relaxed product.
 
@@ -110,6 +152,8 @@ def automaton_command(formula_text: str, rules: Sequence[str], fmt: str, backend
     ------
     FormulaSyntaxError, NotCoSafeError, RelaxationError, AutomatonError, TlplanError
         For a bad formula, rule, format or backend.
+    LimitError
+        An automaton with more than ``max_states`` states.
     """
     from tlplan.logic.translate import translate
     from tlplan.relax.product import relaxed_product
@@ -117,11 +161,11 @@ def automaton_command(formula_text: str, rules: Sequence[str], fmt: str, backend
     from tlplan.report.automaton import check_format, render
 
     check_format(fmt)  # before the translation, which may take long
-    dfa = translate(formula_text, backend=backend)
+    dfa = translate(formula_text, backend=backend, max_states=max_states)
     if not rules:
         return render(dfa, fmt)
     wfse = WFSE.from_rules([parse_rule(r) for r in rules])
-    return render(relaxed_product(dfa, wfse), fmt)
+    return render(relaxed_product(dfa, wfse, max_states), fmt)
 
 
 def read_solution(solution_file: Path) -> dict:
@@ -129,23 +173,33 @@ def read_solution(solution_file: Path) -> dict:
     import json
 
     from tlplan.errors import SolutionError
+    from tlplan.inputs import MAX_SOLUTION_BYTES, read_bytes
 
+    data = read_bytes(solution_file, "solution file", MAX_SOLUTION_BYTES, SolutionError)
     try:
-        doc = json.loads(Path(solution_file).read_text())
-    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as err:
-        raise SolutionError(f"{solution_file}: cannot read the solution: {err}") from err
+        doc = json.loads(data.decode("utf-8-sig"), parse_constant=_no_constant)
+    except (UnicodeDecodeError, json.JSONDecodeError, ValueError) as err:
+        raise SolutionError(f"{solution_file}: cannot read the solution: {err}") from None
+    except RecursionError:
+        raise SolutionError(f"{solution_file}: cannot read the solution: nested too deeply") from None
     if not isinstance(doc, dict):
         raise SolutionError(f"{solution_file}: expected a JSON object as written by `tlplan solve`")
     return doc
 
 
+def _no_constant(name: str):
+    raise ValueError(f"{name} is not a JSON number")
+
+
 def plot_command(
     problem_file: Path, solution_file: Path, output: Path, cache_dir, extent: str = "route", dpi: float | None = None
 ) -> int:
-    """``tlplan plot``: draw a plan on its grid or road map (PNG, PDF or SVG, by the extension)."""
+    """``tlplan plot``: draw a plan on its grid or road map (PNG, PDF or SVG, by the extension; ``-``: PNG on stdout)."""
     from tlplan.planner import build
+    from tlplan.report.output import check_outputs
     from tlplan.report.plot import DPI, figure_format, plot_solution
 
+    check_outputs({"-o": output})
     figure_format(output)  # a wrong extension fails before any work
     doc = read_solution(solution_file)
     planning = build(load(problem_file, None, quiet=True), cache_dir)
@@ -153,19 +207,22 @@ def plot_command(
     return EXIT_OK
 
 
-def report_rows(rows: list[dict], title: str, csv_file: Path | None, quiet: bool) -> None:
+def report_rows(rows: list[dict], title: str, csv_file: str | None, plot_file: str | None, quiet: bool) -> None:
     """Rows of a sweep or study out: a table on a terminal, else JSON on stdout
-    (and the table on stderr when that is a terminal); CSV to ``csv_file``."""
+    (and the table on stderr when that is a terminal); CSV to ``csv_file``
+    (``-``: stdout, instead of the JSON, as when ``plot_file`` is ``-``)."""
     import json
 
     from rich.console import Console
 
-    from tlplan.report.output import emit, write_atomic
+    from tlplan.report.output import emit, is_stdout
     from tlplan.report.sweep import rows_csv, rows_table
 
     if csv_file is not None:
-        write_atomic(csv_file, rows_csv(rows))
-    if sys.stdout.isatty():
+        emit(rows_csv(rows), csv_file)
+    if is_stdout(csv_file) or is_stdout(plot_file):
+        return  # stdout carries the CSV or the PNG instead of the JSON rows
+    if sys.stdout is not None and sys.stdout.isatty():
         Console().print(rows_table(rows, title))
         return
     emit(json.dumps(rows, indent=1) + "\n", None)
@@ -215,9 +272,11 @@ def sweep_gamma_command(
     """``tlplan sweep-gamma``: h0, then the paper heuristic at each gamma, as cells of one
     problem (built once per process), in this process or on ``workers`` Dask workers."""
     from tlplan.batch.sweeps import sweep_cells, sweep_rows
+    from tlplan.report.output import check_outputs
     from tlplan.studies import exit_status as sweep_status
     from tlplan.studies import parse_gammas
 
+    check_outputs({"--csv": csv_file, "--plot": plot_file})
     values = parse_gammas(gammas)
     _check_figure(plot_file)
     rows_of = cell_runner(workers, cache_dir)
@@ -226,7 +285,7 @@ def sweep_gamma_command(
     cells = sweep_cells(problem, values, engine)
     with progress_bar(len(cells), quiet) as step:
         rows = sweep_rows(cells, rows_of, progress=step)
-    report_rows(rows, f"tlplan sweep-gamma: {problem.name}", csv_file, quiet)
+    report_rows(rows, f"tlplan sweep-gamma: {problem.name}", csv_file, plot_file, quiet)
     if plot_file is not None and len(rows) > 1:
         from tlplan.report.plot import plot_sweep
 
@@ -265,9 +324,11 @@ def study_command(
     """``tlplan study random-labels|env-size``: h0 against the paper heuristic over
     ``random_labels`` seeds or ``N x N`` grid sizes (the paper's Fig. 6)."""
     from tlplan.batch.sweeps import study_cells, sweep_rows
+    from tlplan.report.output import check_outputs
     from tlplan.studies import exit_status as study_status
     from tlplan.studies import parse_values
 
+    check_outputs({"--csv": csv_file, "--plot": plot_file})
     key, option, xlabel = {
         "random-labels": ("seed", "--seeds", "random_labels seed"),
         "env-size": ("side", "--sizes", "environment size |X| (states)"),
@@ -281,7 +342,7 @@ def study_command(
     with progress_bar(len(cells), quiet) as step:
         rows = sweep_rows(cells, rows_of, progress=step, variant=key)
     title = f"tlplan study {kind}: {problem.name}, γ={gamma:g}"
-    report_rows(rows, title, csv_file, quiet)
+    report_rows(rows, title, csv_file, plot_file, quiet)
     if plot_file is not None:
         from tlplan.report.plot import plot_study
 

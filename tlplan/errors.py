@@ -77,3 +77,33 @@ class SolutionError(TlplanError):
 
 class MissingDependencyError(TlplanError):
     """An optional package is not installed (e.g. Dask for ``tlplan batch``: ``pip install 'tlplan[batch]'``)."""
+
+
+class OutputError(TlplanError):
+    """An output that cannot be written: a bad target found before any work, or a
+    failed write (full disk, closed stdout, broken pipe).  Exit status 5."""
+
+    exit_code = 5
+
+
+class LimitError(TlplanError):
+    """A run stopped by a limit outside the search (``--time-limit``, ``--memory-limit``,
+    ``--max-states``).  Exit status 4, like a search that reaches a limit.
+
+    Parameters
+    ----------
+    message : str
+    limit : str
+        ``"time"``, ``"memory"`` or ``"states"``.
+    """
+
+    exit_code = 4
+
+    def __init__(self, message: str, limit: str):
+        self.limit = limit
+        super().__init__(message)
+
+
+class CacheWarning(UserWarning):
+    """A cache entry (converted graph, compiled code) found damaged, unusable or
+    unwritable: it is rebuilt, or the work is done without the cache."""

@@ -10,8 +10,10 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from tlplan import guard
 from tlplan.env import load_environment
 from tlplan.env.ts import TransitionSystem
+from tlplan.errors import AutomatonError
 from tlplan.logic.dfa import DFA
 from tlplan.problem import Problem
 from tlplan.relax.product import RelaxedAutomaton, relaxed_product
@@ -36,27 +38,29 @@ class Planning:
     timings: dict = field(default_factory=dict)
 
 
-def build_specification(problem: Problem) -> tuple[DFA, WFSE]:
+def build_specification(problem: Problem, max_states: int | None = None) -> tuple[DFA, WFSE]:
     """Translate the problem's formula (or read its HOA file) and build its WFSE."""
+    from tlplan.inputs import MAX_AUTOMATON_BYTES, read_bytes
     from tlplan.logic.hoa import dfa_from_hoa
     from tlplan.logic.translate import translate
 
     with problem.located(("formula",)):
         if problem.hoa_path is not None:
-            dfa = dfa_from_hoa(Path(problem.hoa_path).read_text())
+            text = read_bytes(problem.hoa_path, "automaton file", MAX_AUTOMATON_BYTES, AutomatonError)
+            dfa = dfa_from_hoa(text.decode("utf-8", errors="replace"))
         else:
             assert problem.formula is not None  # a problem has a formula or a HOA file
-            dfa = translate(problem.formula)
+            dfa = translate(problem.formula, max_states=max_states)
     with problem.located(("relaxations",)):
         wfse = wfse_of(problem.relaxations)
     return dfa, wfse
 
 
-def build_automata(problem: Problem) -> tuple[DFA, WFSE, RelaxedAutomaton]:
-    """The DFA, the WFSE and their relaxed product."""
-    dfa, wfse = build_specification(problem)
+def build_automata(problem: Problem, max_states: int | None = None) -> tuple[DFA, WFSE, RelaxedAutomaton]:
+    """The DFA, the WFSE and their relaxed product (each at most ``max_states`` states)."""
+    dfa, wfse = build_specification(problem, max_states)
     with problem.located(("relaxations",)):
-        return dfa, wfse, relaxed_product(dfa, wfse)
+        return dfa, wfse, relaxed_product(dfa, wfse, max_states)
 
 
 def wfse_of(relaxations) -> WFSE:
@@ -69,19 +73,26 @@ def wfse_of(relaxations) -> WFSE:
     return WFSE.from_rules(rules)
 
 
-def load_env(problem: Problem, cache_dir: Path | None = None) -> TransitionSystem:
+def load_env(problem: Problem, cache_dir: Path | None = None, use_cache: bool = True) -> TransitionSystem:
     """The problem's environment; load errors point at its ``environment.<kind>`` line."""
     with problem.located(("environment", problem.env_kind)):
-        return load_environment(problem.environment, problem.base_dir, cache_dir)
+        return load_environment(problem.environment, problem.base_dir, cache_dir, use_cache=use_cache)
 
 
-def build(problem: Problem, cache_dir: Path | None = None, *, ts: TransitionSystem | None = None) -> Planning:
-    """Load the environment (unless ``ts`` is given), build the automata and the product task."""
+def build(
+    problem: Problem,
+    cache_dir: Path | None = None,
+    *,
+    ts: TransitionSystem | None = None,
+    max_states: int | None = None,
+) -> Planning:
+    """Load the environment (unless ``ts`` is given), build the automata (at most ``max_states``
+    states each) and the product task."""
     t0 = time.perf_counter()
     if ts is None:
         ts = load_env(problem, cache_dir)
     t1 = time.perf_counter()
-    dfa, wfse, pa = build_automata(problem)
+    dfa, wfse, pa = build_automata(problem, max_states)
     node_letter, letters = ts.node_letters(pa.props)
     tables = pa.letter_tables(letters)
     t2 = time.perf_counter()
@@ -105,6 +116,6 @@ def run_search(
     engine = engine or DEFAULT_ENGINE
     result = solve(planning.task, heuristic=chosen.heuristic, engine=engine, gamma=chosen.gamma, limits=limits)
     if result.limit == "interrupt":
-        # The kernel finishes its chunk on Ctrl-C; the run still ends as an interrupt (exit 130).
-        raise KeyboardInterrupt
+        # The kernel finishes its chunk on SIGINT/SIGTERM; the run still ends as an interrupt (130/143).
+        guard.raise_interrupt()
     return result

@@ -22,6 +22,7 @@ from pathlib import Path
 from typing import Any
 
 from tlplan.errors import FormulaError, ProblemError, TlplanError
+from tlplan.inputs import MAX_AUTOMATON_BYTES, is_stdin, read_bytes
 from tlplan.schema import (
     Bool,
     DictOf,
@@ -50,6 +51,8 @@ __all__ = ["Problem", "load_problem", "parse_problem", "task_problem", "with_ove
 PROP_PATTERN = r"[a-z_][a-z0-9_]*"
 #: Maps whose points snap to nodes by great-circle distance, so ``max_snap_m`` applies.
 _SNAPPING_KINDS = ("osm", "graphml")
+#: The most cells a grid may have (a cell costs ~300 bytes once built: 10 million are ~3 GB).
+MAX_GRID_CELLS = 10_000_000
 
 # ---------------------------------------------------------------------------
 # the schema
@@ -344,7 +347,8 @@ class Problem:
 
 
 def load_problem(path: str | Path) -> Problem:
-    """Read and validate a problem file.
+    """Read and validate a problem file (``-``: from stdin; its files are then
+    relative to the current directory).
 
     Raises
     ------
@@ -352,7 +356,8 @@ def load_problem(path: str | Path) -> Problem:
         For every mistake in the file, with ``file:LINE: key.path: reason``.
     """
     path = Path(path)
-    return _validated(load_yaml(path, str(path)), path, path.parent.resolve(), path.stem)
+    shown = "stdin" if is_stdin(path) else str(path)
+    return _validated(load_yaml(path, shown), path, path.parent.resolve(), "stdin" if is_stdin(path) else path.stem)
 
 
 def parse_problem(source: str | Mapping[str, Any], base_dir: str | Path = ".") -> Problem:
@@ -511,14 +516,22 @@ def _existing_file(name: str, base_dir: Path, where: tuple) -> Path:
     file = file.resolve()
     if file.is_dir():
         fail(f"{name!r} is a directory, not a file (resolved to {file})", where)
-    if not file.is_file():
+    if not file.exists():
         fail(f"no such file {name!r} (resolved to {file})", where)
+    if not file.is_file():
+        fail(f"{name!r} is not a regular file (resolved to {file})", where)
     return file
 
 
 def _check_grid(env: dict) -> None:
     grid = env["grid"]
     rows, cols = grid["size"]
+    if rows * cols > MAX_GRID_CELLS:
+        fail(
+            f"a {rows}x{cols} grid has {rows * cols:,} cells; at most {MAX_GRID_CELLS:,} are allowed "
+            "(use a graph environment for larger maps)",
+            ("environment", "grid", "size"),
+        )
     obstacles = set()
 
     def inside(cell, where):
@@ -579,9 +592,9 @@ _AP_LINE = re.compile(r"^AP:\s*\d+((?:\s+\"(?:[^\"\\]|\\.)*\")*)", re.M)
 def _hoa_atoms(path: Path) -> tuple[str, ...] | None:
     """The ``AP:`` names of a HOA file, or None if they cannot be read."""
     try:
-        text = path.read_text(errors="replace")
-    except OSError as err:
-        fail(f"cannot read {str(path)!r}: {err.strerror or err}", ("formula", "hoa"))
+        text = read_bytes(path, "automaton file", MAX_AUTOMATON_BYTES).decode("utf-8", errors="replace")
+    except TlplanError as err:
+        fail(str(err), ("formula", "hoa"))
     m = _AP_LINE.search(text)
     return tuple(sorted(set(re.findall(r"\"((?:[^\"\\]|\\.)*)\"", m.group(1))))) if m else None
 

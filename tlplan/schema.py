@@ -87,6 +87,8 @@ _DEC_RE = re.compile(r"-?(?:0|[1-9][0-9]{0,17})")
 _MAP_TAG = "tag:yaml.org,2002:map"
 _SEQ_TAG = "tag:yaml.org,2002:seq"
 _MAX_NODES = 5_000_000
+#: Deepest nesting of lists and mappings read (a problem file needs about 6).
+MAX_DEPTH = 100
 _FAST_LOADER = getattr(yaml, "CSafeLoader", None)
 _MAX_FLOAT = 1.7976931348623157e308
 
@@ -227,6 +229,8 @@ def parse_yaml(text: str, file: str = "<string>") -> LocatedYAML:
         if count[0] > _MAX_NODES:
             bad("document too large (more than 5 million YAML nodes; aliases expanding?)", node.start_mark.line + 1)
         line = node.start_mark.line + 1
+        if len(path) > MAX_DEPTH:
+            bad(f"nested more than {MAX_DEPTH} levels deep", line)
         if isinstance(node, ScalarNode):
             if node.tag == _INT_TAG and _DEC_RE.fullmatch(node.value):  # fast path for the common case
                 return int(node.value)
@@ -312,6 +316,8 @@ def parse_yaml(text: str, file: str = "<string>") -> LocatedYAML:
             root = loader.get_single_node()
     except yaml.MarkedYAMLError as exc:
         bad(f"malformed YAML: {_yaml_problem(exc)}", _mark_line(exc) or 1)
+    except RecursionError:
+        bad(f"nested more than {MAX_DEPTH} levels deep", 1)
     except yaml.reader.ReaderError as exc:
         line = text.count("\n", 0, exc.position) + 1 if isinstance(exc.position, int) else 1
         bad(f"malformed YAML: {exc.reason}", line)
@@ -328,17 +334,12 @@ def parse_yaml(text: str, file: str = "<string>") -> LocatedYAML:
 
 
 def load_yaml(path, display: str | None = None) -> LocatedYAML:
-    """Read and parse a YAML file; ``display`` is the name used in messages."""
-    p = Path(path)
+    """Read and parse a YAML file (``-``: stdin) through :data:`tlplan.inputs.MAX_PROBLEM_BYTES`;
+    ``display`` is the name used in messages."""
+    from tlplan.inputs import MAX_PROBLEM_BYTES, read_bytes
+
     name = display if display is not None else str(path)
-    try:
-        raw = p.read_bytes()
-    except FileNotFoundError:
-        raise ProblemError(f"{name}: no such problem file") from None
-    except IsADirectoryError:
-        raise ProblemError(f"{name}: is a directory, not a problem file") from None
-    except OSError as exc:
-        raise ProblemError(f"{name}: cannot read problem file: {exc.strerror or exc}") from None
+    raw = read_bytes(path, "problem file", MAX_PROBLEM_BYTES, ProblemError)
     try:
         text = raw.decode("utf-8-sig")
     except UnicodeDecodeError as exc:
@@ -545,7 +546,7 @@ class Map(Validator):
 
     ``optional`` values are validators or ``(validator, default)`` pairs (the
     default is filled in when the key is absent; a plain validator leaves the
-    key absent).  ``exactly_one`` lists groups of keys of which exactly one
+    key absent).  ``extra_ok`` keeps unknown keys unchecked instead of refusing them.  ``exactly_one`` lists groups of keys of which exactly one
     must be present; ``at_most_one`` groups of which at most one.
     """
 
@@ -557,10 +558,12 @@ class Map(Validator):
         exactly_one=(),
         at_most_one=(),
         check: Callable | None = None,
+        extra_ok: bool = False,
     ):
         self.required = dict(required or {})
         self.optional = dict(optional or {})
         self.what, self.exactly_one, self.at_most_one, self.check = what, exactly_one, at_most_one, check
+        self.extra_ok = extra_ok
 
     @property
     def keys(self):
@@ -582,7 +585,8 @@ class Map(Validator):
     def __call__(self, x, path, doc):
         if not isinstance(x, dict):
             self.expected(x, path, doc)
-        self.check_keys(x, path, doc, self.keys)
+        if not self.extra_ok:
+            self.check_keys(x, path, doc, self.keys)
         for group in self.exactly_one:
             present = [k for k in group if k in x]
             if not present:
@@ -606,7 +610,10 @@ class Map(Validator):
                 fail(f"missing required key {key!r}", path)
         out = {}
         for key, value in x.items():
-            v = self.required.get(key) or self.optional[key]
+            v = self.required.get(key) or self.optional.get(key)
+            if v is None:  # an extra key (extra_ok): kept as it is
+                out[key] = value
+                continue
             if isinstance(v, tuple):
                 v = v[0]
             out[key] = v(value, path + (key,), doc)

@@ -44,8 +44,9 @@ EXIT_OK = 0  # solved, or verified
 EXIT_INVALID = 1  # a plan that fails verify
 EXIT_INPUT = 2  # a user's mistake (bad input)
 EXIT_INFEASIBLE = 3  # no plan satisfies the task, even relaxed
-EXIT_LIMIT = 4  # a time, expansion or memory limit was reached
-EXIT_INTERRUPT = 130  # Ctrl-C
+EXIT_LIMIT = 4  # a time, expansion, memory or state limit was reached
+EXIT_OUTPUT = 5  # an output could not be written (tlplan.errors.OutputError)
+EXIT_INTERRUPT = 130  # Ctrl-C (SIGINT); SIGTERM is 128 + 15 = 143 (tlplan.guard.Interrupted)
 
 #: Exit status of each plan status (``tlplan solve``).
 STATUS_EXIT = {"optimal": EXIT_OK, "feasible": EXIT_OK, "infeasible": EXIT_INFEASIBLE, "limit": EXIT_LIMIT}

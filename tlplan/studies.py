@@ -17,7 +17,7 @@ from pathlib import Path
 
 from tlplan.errors import TlplanError
 from tlplan.planner import Planning, build, run_search
-from tlplan.problem import Problem
+from tlplan.problem import MAX_GRID_CELLS, Problem
 from tlplan.search.limits import Limits
 from tlplan.settings import DEFAULT_ENGINE, EXIT_INFEASIBLE, EXIT_OK
 
@@ -32,6 +32,10 @@ _RANGE = re.compile(r"^\s*([^:]+):([^:]+):([^:]+)\s*$")
 
 class ValueListError(TlplanError):
     """A malformed ``--gammas``, ``--seeds`` or ``--sizes`` list."""
+
+
+#: The most values a list option (``--gammas``, ``--seeds``, ``--sizes``) may expand to.
+MAX_VALUES = 10_000
 
 
 def parse_values(text: str, option: str, integer: bool = False) -> list:
@@ -57,6 +61,8 @@ def parse_values(text: str, option: str, integer: bool = False) -> list:
             values += _expand_range(start, stop, step, item, option)
         else:
             values.append(_number(item, option, integer))
+        if len(values) > MAX_VALUES:
+            raise ValueListError(f"{option}: more than {MAX_VALUES:,} values (each is a search)")
     return values
 
 
@@ -83,6 +89,8 @@ def _expand_range(start: float, stop: float, step: float, item: str, option: str
     if stop < start:
         raise ValueListError(f"{option}: the range {item.strip()!r} ends before it starts")
     count = math.floor((stop - start) / step + 1e-9) + 1
+    if count > MAX_VALUES:
+        raise ValueListError(f"{option}: the range {item.strip()!r} has {count:,} values; at most {MAX_VALUES:,}")
     return [start + i * step for i in range(count)]
 
 
@@ -157,6 +165,8 @@ def vary_problem(problem: Problem, seed: int | None = None, side: int | None = N
     if side is not None:
         if "grid" not in env:
             raise ValueListError(f"{problem.path}: --sizes needs a grid environment, not {problem.env_kind}")
+        if side * side > MAX_GRID_CELLS:
+            raise ValueListError(f"--sizes: a {side}x{side} grid has more than {MAX_GRID_CELLS:,} cells")
         env["grid"]["size"] = [side, side]
     return dataclasses.replace(problem, environment=env)
 

@@ -3,7 +3,9 @@
 Nothing here uses the search or the relaxed product automaton: a plan is
 checked against the transition system, the relaxation rules (through the
 WFSE) and the DFA of the formula, and its costs are recomputed from the rule
-and arc weights.
+and arc weights.  :func:`check_document` first checks the type of every field
+it reads (a malformed plan is a :class:`~tlplan.errors.SolutionError` with the
+key path, exit 2); :func:`verify_plan` then reports the first lie (exit 1).
 """
 
 from __future__ import annotations
@@ -11,10 +13,66 @@ from __future__ import annotations
 import math
 
 from tlplan.env.ts import TransitionSystem
+from tlplan.errors import ProblemError, SolutionError
 from tlplan.logic.dfa import DFA
 from tlplan.relax.wfse import WFSE
+from tlplan.schema import Int, ListOf, LocatedYAML, Map, Nullable, Number, OneOf, Str, Tuple, format_path
 
 REL_TOL = 1e-9
+
+_NODE = OneOf(Int(), Str(), ListOf(Int(), what="a [row, col] cell"), what="a node id or a [row, col] cell")
+_LETTER = ListOf(Str(what="a proposition"), what="a list of propositions")
+#: The fields of a ``tlplan solve`` document that ``verify`` reads (others are not checked).
+PLAN = Map(
+    required={"status": Str(what="a status string")},
+    optional={
+        "lambda": Nullable(Number(min=0)),
+        "cost": Nullable(
+            Map(
+                required={"total": Number(), "travel": Number(), "penalty": Number()},
+                what="{total, travel, penalty}",
+                extra_ok=True,
+            )
+        ),
+        "trajectory": ListOf(
+            Map(
+                required={"node": _NODE},
+                optional={"pos": Tuple(Number(), Number(), what="a [y, x] pair of numbers")},
+                what="a step {node, pos}",
+                extra_ok=True,
+            ),
+            what="a list of steps",
+        ),
+        "relaxations": ListOf(
+            Map(
+                required={"step": Int(min=0), "rule": Str(what="a rule name"), "cost": Number(min=0)},
+                optional={"node": _NODE},
+                what="a relaxation {step, node, rule, cost}",
+                extra_ok=True,
+            ),
+            what="a list of relaxations",
+        ),
+        "spec_word": ListOf(_LETTER, what="a list of letters"),
+        "robot_word": ListOf(_LETTER, what="a list of letters"),
+    },
+    what="a plan document as written by `tlplan solve`",
+    extra_ok=True,
+)
+
+
+def check_document(doc, file: str = "solution") -> None:
+    """Check the type of every field of a plan that :func:`verify_plan` reads.
+
+    Raises
+    ------
+    SolutionError
+        ``file: key.path: expected ..., got ...`` for the first malformed field.
+    """
+    try:
+        PLAN(doc, (), LocatedYAML(None, file))
+    except ProblemError as err:
+        where = format_path(err.path)
+        raise SolutionError(f"{file}: {where + ': ' if where else ''}{err.reason}") from None
 
 
 class Violation(Exception):
@@ -32,15 +90,19 @@ def verify_plan(ts: TransitionSystem, dfa: DFA, wfse: WFSE, lam: float, doc: dic
     """
     if doc.get("status") not in ("optimal", "feasible"):
         raise Violation(f"the solution has no plan (status {doc.get('status')!r})")
-    nodes = [_node_index(ts, entry, k) for k, entry in enumerate(doc.get("trajectory") or [])]
+    trajectory = doc.get("trajectory") or []
+    nodes = [_node_index(ts, entry, k) for k, entry in enumerate(trajectory)]
     if not nodes:
         raise Violation("the trajectory is empty")
+    _check_positions(ts, trajectory, nodes)
     if nodes[0] != ts.start:
         raise Violation(f"the trajectory starts at {ts.keys[nodes[0]]}, not at the start node {ts.keys[ts.start]}")
     travel = _travel(ts, nodes)
     robot_word = [ts.label_of(x) for x in nodes]
     _check_word("robot_word", doc.get("robot_word"), robot_word)
-    spec_word, penalty = _edited_word(wfse, robot_word, doc.get("relaxations") or [])
+    relaxations = doc.get("relaxations") or []
+    _check_relaxation_nodes(ts, relaxations, nodes)
+    spec_word, penalty = _edited_word(wfse, robot_word, relaxations)
     _check_word("spec_word", doc.get("spec_word"), spec_word)
     if not dfa.accepts(spec_word):
         raise Violation("the DFA of the formula does not accept the spec word")
@@ -54,6 +116,30 @@ def _node_index(ts: TransitionSystem, entry, k: int) -> int:
         return ts.index_of(key)
     except (KeyError, TypeError):
         raise Violation(f"trajectory[{k}]: {key!r} is not a node of the environment") from None
+
+
+def _check_positions(ts: TransitionSystem, trajectory: list, nodes: list[int]) -> None:
+    from tlplan.plan import json_pos
+
+    for k, (entry, x) in enumerate(zip(trajectory, nodes)):
+        claimed = entry.get("pos")
+        actual = json_pos(ts, x)
+        if claimed is not None and not all(_close(c, a) for c, a in zip(claimed, actual)):
+            raise Violation(f"trajectory[{k}].pos is {claimed}, but node {ts.keys[x]} is at {actual}")
+
+
+def _check_relaxation_nodes(ts: TransitionSystem, relaxations: list, nodes: list[int]) -> None:
+    for i, r in enumerate(relaxations):
+        if "node" in r and 0 <= r["step"] < len(nodes):
+            key = tuple(r["node"]) if isinstance(r["node"], list) else r["node"]
+            if key != ts.keys[nodes[r["step"]]]:
+                raise Violation(
+                    f"relaxations[{i}].node is {r['node']!r}, but step {r['step']} is at {ts.keys[nodes[r['step']]]}"
+                )
+
+
+def _close(claimed: float, actual: float) -> bool:
+    return math.isclose(claimed, actual, rel_tol=REL_TOL, abs_tol=1e-9)
 
 
 def _travel(ts: TransitionSystem, nodes: list[int]) -> float:
@@ -91,18 +177,20 @@ def _edited_word(wfse: WFSE, robot_word: list[frozenset], relaxations: list) -> 
     run = WFSERun(wfse)
     spec_word: list[frozenset] = []
     for step, letter in enumerate(robot_word):
-        edits = [run.rule(r.get("rule")) for r in by_step.get(step, [])]
-        letter_edits = [e for e in edits if e.kind != "deletion"]
+        claims = [(run.rule(r.get("rule")), r.get("cost")) for r in by_step.get(step, [])]
+        letter_edits = [(e, c) for e, c in claims if e.kind != "deletion"]
         if len(letter_edits) > 1:
             raise Violation(f"step {step}: more than one rule edits the same letter")
         if letter_edits:
-            spec_word.append(_apply(letter_edits[0], letter, step))
-            run.take(letter_edits[0], step)
+            edit, cost = letter_edits[0]
+            spec_word.append(_apply(edit, letter, step))
+            run.take(edit, step, cost)
         else:
             spec_word.append(letter)
-        for e in (e for e in edits if e.kind == "deletion"):
-            spec_word.append(frozenset([e.from_prop]))
-            run.take(e, step)
+        for edit, cost in claims:
+            if edit.kind == "deletion":
+                spec_word.append(frozenset([edit.from_prop]))
+                run.take(edit, step, cost)
     run.finish()
     return spec_word, run.penalty
 
@@ -128,13 +216,16 @@ class WFSERun:
             raise Violation(f"relaxation {name!r} is not one of the problem's rules")
         return self.rules[name]
 
-    def take(self, rule, step: int) -> None:
+    def take(self, rule, step: int, claimed_cost: float | None = None) -> None:
         moves = [t for t in self.wfse.transitions if t.rule.name == rule.name and t.src in self.states]
         if not moves:
             raise Violation(f"step {step}: rule {rule.name} is not allowed here by the WFSE")
         self.states = {t.dst for t in moves}
         # Distinct transitions of one rule may differ in cost; a plan pays the cheapest that fits.
-        self.penalty += min(t.rule.cost for t in moves)
+        cost = min(t.rule.cost for t in moves)
+        if claimed_cost is not None and not _close(claimed_cost, cost):
+            raise Violation(f"step {step}: rule {rule.name} costs {cost:.10g}, the plan says {claimed_cost!r}")
+        self.penalty += cost
 
     def finish(self) -> None:
         if not self.states & set(self.wfse.final):

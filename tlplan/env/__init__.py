@@ -24,8 +24,8 @@ from tlplan.env.labels import (
     snap_summary,
 )
 from tlplan.env.spec import require_mapping
-from tlplan.env.ts import TransitionSystem
-from tlplan.errors import ProblemError
+from tlplan.env.ts import TransitionSystem, structure_problem
+from tlplan.errors import EnvironmentLoadError, ProblemError
 from tlplan.settings import ENV_KINDS as KINDS
 
 __all__ = ["LabelWarning", "SnapWarning", "TransitionSystem", "load_environment"]
@@ -33,7 +33,9 @@ __all__ = ["LabelWarning", "SnapWarning", "TransitionSystem", "load_environment"
 _PATH = ("environment",)
 
 
-def load_environment(spec: dict, base_dir: Path, cache_dir: Path | None = None) -> TransitionSystem:
+def load_environment(
+    spec: dict, base_dir: Path, cache_dir: Path | None = None, use_cache: bool = True
+) -> TransitionSystem:
     """Build the labelled transition system of a problem's ``environment:`` mapping.
 
     Parameters
@@ -45,6 +47,8 @@ def load_environment(spec: dict, base_dir: Path, cache_dir: Path | None = None) 
         Relative file names are relative to it (the problem file's folder).
     cache_dir : Path, optional
         Where converted graphs are cached; default ``$XDG_CACHE_HOME/tlplan``.
+    use_cache : bool
+        False reads every file from its source and stores nothing (``tlplan verify``).
 
     Returns
     -------
@@ -64,9 +68,12 @@ def load_environment(spec: dict, base_dir: Path, cache_dir: Path | None = None) 
         found = ", ".join(kinds) or "none"
         raise ProblemError(f"give exactly one of {', '.join(KINDS)} (found: {found})", path=_PATH)
     kind = kinds[0]
-    cache = GraphCache(cache_dir)
+    cache = GraphCache(cache_dir, enabled=use_cache)
     options = require_mapping(spec[kind], _PATH + (kind,))
     ts = _loaders()[kind](options, Path(base_dir), cache, _PATH + (kind,))
+    problem = structure_problem(ts)
+    if problem is not None:
+        raise EnvironmentLoadError(f"{ts.meta.get('source', kind)}: {problem}")
     max_snap_m = spec.get("max_snap_m", MAX_SNAP_M)
     resolver = NodeResolver(ts, _feature_readers().get(kind), cache, max_snap_m)
     # The loaded graph is never changed (a cache may hand the same one out again): the

@@ -10,8 +10,11 @@ the options that shape the graph (loader, network type, weight attribute...),
 plus :data:`FORMAT_VERSION`, so an edited file or a new tlplan version never
 sees a stale graph.
 
-The cache is best effort: a corrupt entry is ignored (and rebuilt), and a
-directory that cannot be written simply means nothing is cached.
+The cache is best effort: an entry that cannot be read, or whose arrays do
+not form a graph (:func:`~tlplan.env.ts.structure_problem`: indices out of
+range, broken offsets, negative or non-finite lengths, non-finite positions),
+is rebuilt from the source with a warning; a directory that cannot be written
+simply means nothing is cached.
 """
 
 from __future__ import annotations
@@ -21,13 +24,15 @@ import json
 import os
 import shutil
 import tempfile
+import warnings
 from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from tlplan.env.ts import ARC_FIELDS, TransitionSystem, arc_fields
+from tlplan.env.ts import ARC_FIELDS, TransitionSystem, arc_fields, structure_problem
+from tlplan.errors import CacheWarning
 
 #: Bump when the converted form changes (loader semantics or array layout).
 #: 2: street geometry, arc lengths and travel times.
@@ -61,10 +66,13 @@ class GraphCache:
     ----------
     directory : Path, optional
         Where entries live; default :func:`default_cache_dir`.
+    enabled : bool
+        False: nothing is read or stored (every graph is built from its source).
     """
 
-    def __init__(self, directory: Path | None = None):
+    def __init__(self, directory: Path | None = None, enabled: bool = True):
         self.directory = Path(directory) if directory is not None else default_cache_dir()
+        self.enabled = enabled
 
     def key(self, loader: str, files: Sequence[Path], **options) -> str:
         """The entry name for ``files`` read by ``loader`` with ``options``."""
@@ -104,6 +112,8 @@ class GraphCache:
 
     def load(self, key: str) -> dict[str, np.ndarray] | None:
         """The arrays of entry ``key``, memory-mapped (copy on write), or ``None`` if absent or unreadable."""
+        if not self.enabled:
+            return None
         folder = self.directory / key
         try:
             names = json.loads((folder / _META).read_text())["arrays"]
@@ -113,6 +123,8 @@ class GraphCache:
 
     def store(self, key: str, arrays: dict[str, np.ndarray]) -> None:
         """Write entry ``key`` atomically; silently skipped if the directory is not writable."""
+        if not self.enabled:
+            return
         tmp = None
         try:
             self.directory.mkdir(parents=True, exist_ok=True)
@@ -137,6 +149,14 @@ class GraphCache:
         """
         arrays = self.load(key)
         ts = ts_from_arrays(arrays) if arrays is not None else None
+        problem = structure_problem(ts) if ts is not None else None
+        if problem is not None:
+            warnings.warn(
+                f"the graph cache entry {self.directory / key} is damaged ({problem}); rebuilt from the source",
+                CacheWarning,
+                stacklevel=2,
+            )
+            ts = None
         if ts is None:
             ts = build()
             self.store(key, ts_to_arrays(ts))
@@ -190,7 +210,7 @@ def ts_from_arrays(arrays: dict[str, np.ndarray]) -> TransitionSystem | None:
         )
         ts.meta["_reverse"] = reverse
         return ts
-    except (KeyError, ValueError, IndexError):
+    except (KeyError, ValueError, IndexError, TypeError):
         return None
 
 

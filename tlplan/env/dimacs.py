@@ -27,11 +27,14 @@ from tlplan.env.cache import GraphCache
 from tlplan.env.spec import resolve_file
 from tlplan.env.ts import TransitionSystem, csr_from_arcs
 from tlplan.errors import EnvironmentLoadError
+from tlplan.inputs import check_regular
 
 _PROBLEM_GR = re.compile(rb"^p\s+sp\s+(\d+)\s+(\d+)\s*$", re.M)
 _PROBLEM_CO = re.compile(rb"^p\s+aux\s+sp\s+co\s+(\d+)\s*$", re.M)
 #: Rows written at a time by :func:`write_dimacs`.
 _WRITE_ROWS = 1 << 20
+#: Nodes a graph may declare beyond those its arcs can touch (2 per arc): isolated ones.
+MAX_ISOLATED_NODES = 1000
 
 
 def read_dimacs(graph: Path, coordinates: Path | None = None) -> TransitionSystem:
@@ -59,9 +62,16 @@ def read_dimacs(graph: Path, coordinates: Path | None = None) -> TransitionSyste
     (n, m), ids, lengths = _read_table(graph, _PROBLEM_GR, "p sp <nodes> <arcs>", b"a", (2, 1))
     if len(ids) != m:
         raise EnvironmentLoadError(f"{graph}: the problem line declares {m} arcs, the file has {len(ids)} (truncated?)")
+    if n > 2 * m + MAX_ISOLATED_NODES:  # before the per-node arrays (and keys) are sized by n
+        raise EnvironmentLoadError(
+            f"{graph}: the problem line declares {n} nodes, but its {m} arcs touch at most {2 * m} "
+            f"(at most {MAX_ISOLATED_NODES} isolated nodes are allowed)"
+        )
     lengths = lengths[:, 0]
-    if np.any(lengths < 0) or not np.all(np.isfinite(lengths)):
-        raise EnvironmentLoadError(f"{graph}: arc lengths must be finite and >= 0")
+    bad = np.flatnonzero(~(np.isfinite(lengths) & (lengths >= 0)))
+    if len(bad):
+        line = _line_of_row(graph, b"a", int(bad[0]))
+        raise EnvironmentLoadError(f"{graph}:{line}: arc lengths must be finite and >= 0, got {lengths[bad[0]]!r}")
     indptr, indices, weights = csr_from_arcs(n, ids[:, 0], ids[:, 1], lengths)
     del ids, lengths
     pos = np.zeros((n, 2)) if coordinates is None else _read_coordinates(coordinates, n)
@@ -148,6 +158,7 @@ def _compiled():
     from tlplan.search import jitcache
 
     jitcache.configure()
+    jitcache.heal_numba_cache()
     from tlplan.env import dimacs_lines
 
     return dimacs_lines
@@ -160,6 +171,7 @@ class _mapped:
         self.file = file
 
     def __enter__(self):
+        check_regular(self.file, "DIMACS file", EnvironmentLoadError)  # a FIFO would block, a device never end
         try:
             self._handle = open(self.file, "rb")
         except OSError as exc:
@@ -193,6 +205,7 @@ def _read_table_general(
 
 
 def _read(file: Path) -> bytes:
+    check_regular(file, "DIMACS file", EnvironmentLoadError)
     try:
         return Path(file).read_bytes()
     except OSError as exc:
@@ -234,9 +247,21 @@ def _read_coordinates(file: Path, n: int) -> np.ndarray:
     seen[ids] = True
     if len(ids) != n or not seen.all():  # n ids in 0..n-1, all present: each exactly once
         raise EnvironmentLoadError(f"{file}: expected one 'v' line for each of the {n} nodes")
+    bad = np.flatnonzero(~np.isfinite(xy).all(axis=1))
+    if len(bad):
+        line = _line_of_row(file, b"v", int(bad[0]))
+        raise EnvironmentLoadError(f"{file}:{line}: node {int(ids[bad[0]]) + 1} has a coordinate that is not finite")
     pos = np.empty((n, 2))
     pos[ids] = xy
     return pos
+
+
+def _line_of_row(file: Path, tag: bytes, k: int) -> int:
+    """The 1-based line number of the ``k``-th ``tag`` line of ``file`` (for error messages)."""
+    for i, match in enumerate(re.finditer(rb"^" + tag + rb"\s", _read(file), re.M)):
+        if i == k:
+            return _read(file).count(b"\n", 0, match.start()) + 1
+    return 1
 
 
 def load_dimacs(

@@ -14,6 +14,7 @@ from tlplan.env.spec import resolve_file
 from tlplan.env.tags import TagQuery, matches
 from tlplan.env.ts import TransitionSystem, csr_from_arcs, select_arcs
 from tlplan.errors import EnvironmentLoadError, ProblemError
+from tlplan.inputs import check_regular
 
 if TYPE_CHECKING:  # networkx is imported where used: it costs CLI start-up otherwise
     import networkx as nx
@@ -67,7 +68,7 @@ def ts_from_networkx(
     """
     nodes = list(graph.nodes)
     index = {node: i for i, node in enumerate(nodes)}
-    pos = _positions(graph, nodes)
+    pos = _positions(graph, nodes, source)
     edges = list(graph.edges(data=True))
     tails = np.array([index[u] for u, _, _ in edges], dtype=np.int64)
     heads = np.array([index[v] for _, v, _ in edges], dtype=np.int64)
@@ -161,6 +162,7 @@ def feature_points(source: str, queries: list[TagQuery]) -> list[np.ndarray]:
 def _read(file: Path) -> nx.Graph:
     import networkx as nx
 
+    check_regular(file, "GraphML file", EnvironmentLoadError)
     try:
         return nx.read_graphml(file)
     except (ET.ParseError, nx.NetworkXError, ValueError, KeyError, TypeError) as exc:
@@ -194,10 +196,14 @@ def _keys(nodes: list) -> list:
     return as_text
 
 
-def _positions(graph: nx.Graph, nodes: list) -> np.ndarray:
+def _positions(graph: nx.Graph, nodes: list, source: Path | str) -> np.ndarray:
     try:
-        return np.array(
+        pos = np.array(
             [[float(graph.nodes[n]["y"]), float(graph.nodes[n]["x"])] for n in nodes], dtype=np.float64
         ).reshape(-1, 2)
     except (KeyError, TypeError, ValueError):
         return np.zeros((len(nodes), 2))
+    bad = np.flatnonzero(~np.isfinite(pos).all(axis=1))
+    if len(bad):
+        raise EnvironmentLoadError(f"{source}: node {nodes[bad[0]]}: its x or y is not a finite number")
+    return pos

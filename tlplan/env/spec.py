@@ -11,6 +11,7 @@ from pathlib import Path
 from typing import Any
 
 from tlplan.errors import EnvironmentLoadError, ProblemError
+from tlplan.inputs import check_regular
 
 
 def require_int(value: Any, path: tuple, *, minimum: int | None = None) -> int:
@@ -54,6 +55,5 @@ def resolve_file(value: Any, base_dir: Path, path: tuple) -> Path:
     file = Path(value).expanduser()
     if not file.is_absolute():
         file = Path(base_dir) / file
-    if not file.is_file():
-        raise EnvironmentLoadError(f"{file}: no such file")
+    check_regular(file, "file", EnvironmentLoadError)
     return file

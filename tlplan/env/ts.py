@@ -200,6 +200,54 @@ class TransitionSystem:
         return letter_of_node, [letter_sets[c] for c in order]
 
 
+def structure_problem(ts: TransitionSystem) -> str | None:
+    """The first thing wrong with the arrays of ``ts``, or None when they form a graph.
+
+    Checked, vectorised, for the CSR and (when present) its stored reverse:
+    ``indptr`` starts at 0, never decreases and ends at the number of arcs;
+    ``indices`` are node indices; ``weights`` are finite and ``>= 0``; and ``pos``
+    is ``(n, 2)`` and finite, with one key per node.  Run on every graph read
+    from the cache (a damaged entry is rebuilt) and on every loaded environment,
+    so that compiled code never indexes out of bounds.
+    """
+    indptr = np.asarray(ts.indptr)
+    if indptr.ndim != 1 or len(indptr) < 1 or indptr.dtype.kind not in "iu":
+        return "the offset array (indptr) is not a list of integers"
+    n = len(indptr) - 1
+    problem = _csr_problem(indptr, np.asarray(ts.indices), np.asarray(ts.weights), n, "")
+    reverse = ts.meta.get("_reverse")
+    if problem is None and reverse is not None:
+        problem = _csr_problem(*(np.asarray(a) for a in reverse), n, "reversed ")
+        if problem is None and len(reverse[1]) != len(ts.indices):
+            problem = "the reversed graph has another number of arcs"
+    if problem is not None:
+        return problem
+    pos = np.asarray(ts.pos)
+    if pos.shape != (n, 2) or pos.dtype.kind not in "iuf":
+        return "there is not one [y, x] position per node"
+    if not np.all(np.isfinite(pos)):
+        return f"node {int(np.flatnonzero(~np.isfinite(pos).all(axis=1))[0])} has a position that is not finite"
+    if len(ts.keys) != n:
+        return "there is not one key per node"
+    return None
+
+
+def _csr_problem(indptr: np.ndarray, indices: np.ndarray, weights: np.ndarray, n: int, what: str) -> str | None:
+    if indptr.ndim != 1 or len(indptr) != n + 1 or indptr.dtype.kind not in "iu":
+        return f"the {what}offset array (indptr) is not n + 1 integers"
+    if indices.ndim != 1 or (len(indices) and indices.dtype.kind not in "iu"):
+        return f"the {what}arc heads (indices) are not a list of integers"
+    if indptr[0] != 0 or indptr[-1] != len(indices) or np.any(np.diff(indptr) < 0):
+        return f"the {what}offset array (indptr) is not monotone from 0 to the number of arcs"
+    if len(indices) and (indices.min() < 0 or indices.max() >= n):
+        return f"a {what}arc head is not a node index in 0..{n - 1}"
+    if weights.shape != indices.shape or (len(weights) and weights.dtype.kind not in "iuf"):
+        return f"there is not one numeric length per {what}arc"
+    if len(weights) and not (np.all(np.isfinite(weights)) and weights.min() >= 0):
+        return f"a {what}arc length is negative or not finite"
+    return None
+
+
 def _contains(sorted_nodes: np.ndarray, i: int) -> bool:
     j = np.searchsorted(sorted_nodes, i)
     return bool(j < len(sorted_nodes) and sorted_nodes[j] == i)

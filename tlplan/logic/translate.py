@@ -38,6 +38,7 @@ import gc
 from contextlib import contextmanager
 
 from tlplan.errors import TlplanError
+from tlplan.guard import DEFAULT_MAX_STATES, states_limit
 from tlplan.logic.bdd import BDD, FALSE, TRUE, GuardTooLargeError, fold_balanced
 from tlplan.logic.dfa import DFA
 from tlplan.logic.formula import Atom, Const, Formula, Unary, check_cosafe, children, parse, postorder, to_text
@@ -61,7 +62,7 @@ _REMEMBERED_SUFFIX = 64
 NAME_LIMIT = 500
 
 
-def translate(formula: str | Formula, backend: str = "native") -> DFA:
+def translate(formula: str | Formula, backend: str = "native", max_states: int | None = None) -> DFA:
     """Translate a syntactically co-safe formula into a minimal trimmed DFA.
 
     Parameters
@@ -70,6 +71,9 @@ def translate(formula: str | Formula, backend: str = "native") -> DFA:
         Spot syntax (see :mod:`tlplan.logic.formula`) or a parsed formula.
     backend : {"native", "spot"}
         ``"spot"`` delegates to Spot's Python bindings when installed.
+    max_states : int, optional
+        Give up once the automaton (or the successors of one of its states)
+        would have more states; default :data:`tlplan.guard.DEFAULT_MAX_STATES`.
 
     Raises
     ------
@@ -77,12 +81,14 @@ def translate(formula: str | Formula, backend: str = "native") -> DFA:
         For a bad formula.
     TlplanError
         For an unknown backend, or ``"spot"`` without Spot.
+    LimitError
+        When the automaton outgrows ``max_states``.
     """
     text = formula if isinstance(formula, str) else to_text(formula)
     nnf = check_cosafe(parse(text), text)
     if backend == "native":
         with _cyclic_gc_paused():
-            return _Progression(nnf).dfa()
+            return _Progression(nnf, DEFAULT_MAX_STATES if max_states is None else max_states).dfa()
     if backend == "spot":
         # The negation normal form, where !X f is already X !f: Spot's LTLf
         # reading would take a negated X as a weak next.
@@ -129,7 +135,8 @@ def _translate_with_spot(text: str) -> DFA:
 class _Progression:
     """Interned NNF terms, their partitions, and the exploration of residuals."""
 
-    def __init__(self, nnf: Formula):
+    def __init__(self, nnf: Formula, max_states: int):
+        self.max_states = max_states
         self.bdd = BDD()
         self.ap: list[str] = []
         self._declared: set[str] = set()
@@ -408,6 +415,8 @@ class _Progression:
                     r = simplified(combine(r1, r2))
                     if r:
                         out[r] = or_(out[r], g) if r in out else g
+            if len(out) > self.max_states:  # each cell is a successor state
+                raise states_limit("DFA", self.max_states)
         return out
 
     def successors(self, residual: Residual) -> Partition:
@@ -451,6 +460,8 @@ class _Progression:
                 if succ not in number:
                     number[succ] = len(order)
                     order.append(succ)
+                    if len(order) > self.max_states:
+                        raise states_limit("DFA", self.max_states)
                 transitions.append((src, guard, number[succ]))
         accepting = frozenset({number[RES_TRUE]} if RES_TRUE in number else ())
         names = [self.residual_text(r) for r in order]

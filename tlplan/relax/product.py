@@ -35,6 +35,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from tlplan.guard import DEFAULT_MAX_STATES, states_limit
 from tlplan.logic.bdd import FALSE, TRUE
 from tlplan.logic.dfa import DFA
 from tlplan.logic.graphs import backward_distances, coreachable
@@ -170,16 +171,20 @@ class RelaxedAutomaton:
         return indptr, dst, weight, ids
 
 
-def relaxed_product(dfa: DFA, wfse: WFSE) -> RelaxedAutomaton:
-    """Build the trimmed relaxed specification automaton of ``dfa`` and ``wfse``."""
+def relaxed_product(dfa: DFA, wfse: WFSE, max_states: int | None = None) -> RelaxedAutomaton:
+    """Build the trimmed relaxed specification automaton of ``dfa`` and ``wfse``.
+
+    Raises :class:`~tlplan.errors.LimitError` once it would have more than
+    ``max_states`` states (default :data:`tlplan.guard.DEFAULT_MAX_STATES`).
+    """
     dfa.bdd.declare(*wfse.props)
-    raw_states, raw_edges = _explore(dfa, wfse)
+    raw_states, raw_edges = _explore(dfa, wfse, DEFAULT_MAX_STATES if max_states is None else max_states)
     arcs = ((e[0], e[1]) for e in raw_edges)
     keep = coreachable(len(raw_states), arcs, _accepting(raw_states, dfa, wfse)) | {0}
     return _renumbered(dfa, wfse, raw_states, raw_edges, keep)
 
 
-def _explore(dfa: DFA, wfse: WFSE) -> tuple[list[tuple[str, int]], list[tuple]]:
+def _explore(dfa: DFA, wfse: WFSE, max_states: int) -> tuple[list[tuple[str, int]], list[tuple]]:
     """Every reachable ``(z, s)`` (BFS order) and edges ``(src, dst, guard, weight, eps, rule)``."""
     edits_from: dict[str, list] = {z: [] for z in wfse.states}
     for t in wfse.transitions:
@@ -193,6 +198,8 @@ def _explore(dfa: DFA, wfse: WFSE) -> tuple[list[tuple[str, int]], list[tuple]]:
         dst = number.setdefault((z, s), len(states))
         if dst == len(states):
             states.append((z, s))
+            if len(states) > max_states:
+                raise states_limit("relaxed automaton", max_states)
         edges.append((src, dst, guard, weight, eps, rule))
 
     for src, (z, s) in enumerate(states):  # grows while iterating: breadth-first

@@ -15,7 +15,7 @@ from pathlib import Path
 from tlplan.env.ts import TransitionSystem
 from tlplan.errors import SolutionError, TlplanError
 from tlplan.plan import json_key
-from tlplan.report.output import write_atomic
+from tlplan.report.output import emit
 from tlplan.report.solution import dumps
 
 #: The attribution the ODbL asks for wherever OpenStreetMap data is shown.
@@ -119,14 +119,14 @@ def feature_collection(planning, doc: dict) -> dict:
 
 
 def write_geojson(planning, doc: dict, path: str | Path) -> None:
-    """Write :func:`feature_collection` to ``path`` atomically.
+    """Write :func:`feature_collection` to ``path`` atomically (``-``: stdout).
 
     Raises
     ------
     GeoJSONError
         For a grid or DIMACS problem (or a GraphML graph in projected coordinates).
     """
-    write_atomic(path, dumps(feature_collection(planning, doc)))
+    emit(dumps(feature_collection(planning, doc)), path)
 
 
 def _labelled_nodes(ts: TransitionSystem) -> dict[int, set[str]]:

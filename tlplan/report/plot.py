@@ -10,9 +10,8 @@ work is done.
 
 from __future__ import annotations
 
+import io
 import math
-import os
-import tempfile
 import textwrap
 from pathlib import Path
 
@@ -26,6 +25,7 @@ from matplotlib.ticker import MaxNLocator
 
 from tlplan.errors import TlplanError
 from tlplan.report.geojson import attribution, relaxation_indices, trajectory_indices
+from tlplan.report.output import emit, is_stdout
 
 #: Rows of a sweep or study plotted, with their axis labels, top to bottom.
 PANELS = (("cost", "cost J"), ("runtime_s", "runtime (s)"), ("expanded", "nodes expanded"))
@@ -53,7 +53,10 @@ class PlotError(TlplanError):
 
 
 def figure_format(path: str | Path) -> str:
-    """The format of a figure file, from its extension; :class:`PlotError` for any but :data:`FORMATS`."""
+    """The format of a figure file, from its extension (``-``, stdout: PNG); :class:`PlotError` for any
+    but :data:`FORMATS`."""
+    if is_stdout(path):
+        return "png"
     suffix = Path(path).suffix.lower().lstrip(".")
     if suffix not in FORMATS:
         given = f"'.{suffix}'" if suffix else "no extension"
@@ -62,18 +65,12 @@ def figure_format(path: str | Path) -> str:
 
 
 def save_figure(fig: Figure, path: str | Path, dpi: float = DPI) -> None:
-    """Save ``fig`` at ``path`` in the format of its extension, atomically (a temporary file and a rename)."""
-    path = Path(path)
+    """Save ``fig`` at ``path`` in the format of its extension (``-``: a PNG on stdout),
+    through :func:`~tlplan.report.output.emit`: atomically, or in place for a device or FIFO."""
     fmt = figure_format(path)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(fd, "wb") as fh:
-            fig.savefig(fh, format=fmt, dpi=dpi, bbox_inches="tight", pad_inches=0.08)  # legends outside the axes
-        os.chmod(tmp, 0o644)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
+    buffer = io.BytesIO()
+    fig.savefig(buffer, format=fmt, dpi=dpi, bbox_inches="tight", pad_inches=0.08)  # legends outside the axes
+    emit(buffer.getvalue(), path)
 
 
 def _panels(title: str, xlabel: str):

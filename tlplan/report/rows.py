@@ -17,7 +17,7 @@ import math
 import time
 from pathlib import Path
 
-from tlplan.errors import MissingDependencyError, TlplanError
+from tlplan.errors import MissingDependencyError, OutputError, TlplanError
 from tlplan.report.output import write_atomic
 
 #: Column -> type ("str", "float", "int"); the order of the file's columns.
@@ -178,8 +178,9 @@ class ResultsFile:
     def _writing(self):
         try:
             yield
-        except OSError as err:
-            raise ResultsFileError(f"{self.path}: cannot write the results: {err.strerror or err}") from err
+        except (OSError, OutputError) as err:
+            reason = err.strerror if isinstance(err, OSError) and err.strerror else err
+            raise ResultsFileError(f"{self.path}: cannot write the results: {reason}") from err
 
     def _write_parquet(self) -> None:
         import pyarrow as pa

@@ -38,3 +38,34 @@ def _dumps(value: Any, depth: int) -> str:
         return "{\n" + ",\n".join(items) + f"\n{pad}}}"
     items = [f"{inner}{_dumps(v, depth + 1)}" for v in value]
     return "[\n" + ",\n".join(items) + f"\n{pad}]"
+
+
+def limit_document(
+    name: str,
+    limit: str,
+    heuristic: str | None,
+    engine: str | None,
+    gamma: float | None,
+    lam: float | None,
+    peak_rss_mb: float | None = None,
+) -> dict:
+    """The document of a run stopped by ``limit`` before its search had statistics
+    (``time`` or ``memory`` while loading or building automata, ``states``)."""
+    doc: dict[str, Any] = {
+        "problem": name,
+        "status": "limit",
+        "heuristic": heuristic,
+        "engine": engine,
+        "gamma": gamma,
+        "lambda": lam,
+        "limit": limit,
+        "cost": None,
+        "trajectory": [],
+        "relaxations": [],
+        "spec_word": [],
+        "robot_word": [],
+        "stats": {},
+    }
+    if peak_rss_mb is not None:
+        doc["stats"]["peak_rss_mb"] = round(peak_rss_mb, 1)
+    return doc

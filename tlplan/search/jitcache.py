@@ -31,6 +31,9 @@ import sys
 import time
 from pathlib import Path
 
+from tlplan import guard
+from tlplan.errors import CacheWarning
+
 #: The compiled parts: name -> (module, its function that compiles or loads it, what it is,
 #: about how many seconds compiling it takes on this project's 2-core machine).
 PARTS = {
@@ -66,11 +69,90 @@ def cache_dir() -> Path:
 
 
 def njit(*args, **kwargs):
-    """``numba.njit``, with numba's cache pointed at ours before numba is imported."""
+    """``numba.njit``, with numba's cache pointed at ours before numba is imported,
+    and made to heal (:func:`heal_numba_cache`)."""
     configure()
     import numba
 
+    heal_numba_cache()
     return numba.njit(*args, **kwargs)
+
+
+# -- healing -----------------------------------------------------------------
+
+
+def heal_numba_cache() -> None:
+    """Make numba's cache a cache, never a failure (done once, before anything is compiled).
+
+    * A cache file that cannot be loaded (truncated, bit-flipped: pickle or
+      LLVM errors) is reported with a warning, the function's cache entry is
+      flushed and the function compiled again (and stored again).
+    * A cache that cannot be written (read-only or missing folder, full disk)
+      means compiling in memory, with one warning; nothing is written next to
+      tlplan's sources.
+    """
+    from numba.core import caching, dispatcher
+
+    if getattr(caching.Cache, "_tlplan_healing", False):
+        return
+    load, save, enable = caching.Cache.load_overload, caching.Cache.save_overload, dispatcher.Dispatcher.enable_caching
+
+    def load_overload(self, sig, target_context):
+        try:
+            return load(self, sig, target_context)
+        except Exception as err:  # noqa: BLE001 - any failure to load is a damaged cache
+            _warn_once(
+                f"damaged:{self._cache_path}",
+                f"numba's cache of {self._py_func.__qualname__} in {self._cache_path} is damaged "
+                f"({type(err).__name__}: {str(err).splitlines()[0] if str(err) else ''}); compiling it again",
+            )
+            with contextlib.suppress(Exception):
+                self.flush()
+            return None
+
+    def save_overload(self, sig, data):
+        try:
+            save(self, sig, data)
+        except OSError as err:
+            _warn_once("unwritable", f"cannot write numba's cache ({err.strerror or err}); compiled in memory only")
+
+    def enable_caching(self):
+        if not _writable(cache_dir()):
+            _warn_once("unwritable", f"cannot write numba's cache in {cache_dir()}; compiling in memory only")
+            self._cache = caching.NullCache()
+            return
+        try:
+            enable(self)
+        except RuntimeError as err:  # "no locator available": no place to cache at all
+            _warn_once("unwritable", f"cannot cache compiled code ({err}); compiling in memory only")
+            self._cache = caching.NullCache()
+
+    caching.Cache.load_overload, caching.Cache.save_overload = load_overload, save_overload
+    dispatcher.Dispatcher.enable_caching = enable_caching
+    caching.Cache._tlplan_healing = True
+
+
+_warned: set[str] = set()
+
+
+def _warn_once(key: str, message: str) -> None:
+    import warnings
+
+    if key not in _warned:
+        _warned.add(key)
+        warnings.warn(message, CacheWarning, stacklevel=3)
+
+
+def _writable(folder: Path) -> bool:
+    """Whether files can be created in ``folder`` (made if missing)."""
+    import tempfile
+
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        with tempfile.TemporaryFile(dir=folder):
+            return True
+    except OSError:
+        return False
 
 
 def fingerprint() -> str:
@@ -120,7 +202,8 @@ def compile_part(part: str) -> tuple[float, bool]:
             "compiling %s, once (about %d s); `tlplan warmup` does this ahead of time", what, estimate_s
         )
     t0 = time.perf_counter()
-    compiled = getattr(importlib.import_module(module), function)()
+    with guard.clock_paused():
+        compiled = getattr(importlib.import_module(module), function)()
     seconds = time.perf_counter() - t0
     if expected or compiled:
         _write_marker(part, seconds, compiled)

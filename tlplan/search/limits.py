@@ -6,6 +6,8 @@ import time
 from collections.abc import Callable
 from dataclasses import dataclass
 
+from tlplan import guard
+
 #: What one chunk of search reports (the kernel returns the same codes).
 BUDGET, FOUND, EXHAUSTED = 0, 1, 2
 #: The next state's f exceeds the heuristic's bound (:attr:`HeuristicTable.bound`): widen it, search again.
@@ -28,11 +30,19 @@ class Limits:
     memory_mb : float, optional
         Megabytes of search memory: the larger of the engine's own arrays and
         the growth of the process's resident set since the search began.
+    started : float, optional
+        ``time.perf_counter()`` when the time counted against ``time_s`` began
+        (default: when the search began); a whole run's budget sets it.
+    rss0 : int, optional
+        The resident set (bytes) the memory growth is counted from (default: at
+        the search's start).
     """
 
     time_s: float | None = None
     max_expanded: int | None = None
     memory_mb: float | None = None
+    started: float | None = None
+    rss0: int | None = None
 
 
 class LimitWatch:
@@ -47,12 +57,12 @@ class LimitWatch:
 
     def __init__(self, limits: Limits, started: float):
         self.limits = limits
-        self.started = started
+        self.started = started if limits.started is None else limits.started
         if limits.memory_mb is not None:  # psutil only for a memory limit
             import psutil
 
             self._process = psutil.Process()
-            self._rss0 = self._process.memory_info().rss
+            self._rss0 = self._process.memory_info().rss if limits.rss0 is None else limits.rss0
 
     def exclude(self, seconds: float) -> None:
         """Do not count ``seconds`` just spent (compiling) against the time limit."""
@@ -90,21 +100,23 @@ def run_in_chunks(
     ``step`` expands at most ``budget`` states and returns :data:`FOUND`,
     :data:`EXHAUSTED` or :data:`BUDGET`; ``progress()`` gives ``(expanded,
     nbytes)`` so far.  Returns the last code and the limit reached (``None``,
-    a :class:`LimitWatch` name, or ``"interrupt"`` after Ctrl-C: the chunk
-    in flight finishes first, so the statistics stay coherent).  With
-    ``until``, it also returns ``(BUDGET, None)`` once that many states are
+    a :class:`LimitWatch` name, or ``"interrupt"`` after SIGINT/SIGTERM: the
+    chunk in flight finishes first, so the statistics stay coherent, and no
+    exception is raised while compiled code returns, see :mod:`tlplan.guard`).
+    With ``until``, it also returns ``(BUDGET, None)`` once that many states are
     expanded (where the ``auto`` engine hands the search over).
     """
-    while True:
-        expanded, nbytes = progress()
-        limit = watch.reached(expanded, nbytes)
-        if limit is not None:
-            return BUDGET, limit
-        if until is not None and expanded >= until:
-            return BUDGET, None
-        try:
-            code = step(watch.budget(expanded, chunk if until is None else min(chunk, until - expanded)))
-        except KeyboardInterrupt:
-            return BUDGET, "interrupt"
-        if code != BUDGET:
-            return code, None
+    with guard.deferred():
+        while True:
+            expanded, nbytes = progress()
+            limit = guard.pending() or watch.reached(expanded, nbytes)
+            if limit is not None:
+                return BUDGET, limit
+            if until is not None and expanded >= until:
+                return BUDGET, None
+            try:
+                code = step(watch.budget(expanded, chunk if until is None else min(chunk, until - expanded)))
+            except KeyboardInterrupt:
+                return BUDGET, "interrupt"
+            if code != BUDGET:
+                return code, None
