@@ -78,7 +78,7 @@ def _one_line_warning(message, category, filename, lineno, file=None, line=None)
 def _cause(err: BaseException) -> BaseException:
     """``err``, or the signal or limit inside it: an exception raised while numba's
     dispatcher returns surfaces as a ``SystemError`` whose context is the real one."""
-    seen = err
+    seen: BaseException | None = err
     while seen is not None:
         if isinstance(seen, (KeyboardInterrupt, LimitError)):
             return seen

@@ -66,7 +66,7 @@ def solve_command(
     cover the whole run, and a limit reached before the search (or an automaton
     larger than ``max_states``) still gives a document with status ``limit``.
     """
-    from tlplan.api import search
+    from tlplan.api import peak_rss_mb, search
     from tlplan.errors import LimitError
     from tlplan.guard import RunBudget
     from tlplan.planner import build
@@ -117,17 +117,6 @@ def verify_command(problem_file: Path, solution_file: Path, cache_dir, quiet: bo
     from tlplan.api import verify
     from tlplan.errors import SolutionError
     from tlplan.inputs import is_stdin
-
-    if is_stdin(problem_file) and is_stdin(solution_file):
-        raise SolutionError("only one of the problem and the solution can be read from stdin (-)")
-
-    Unless ``use_cache``, the environment is built from its source files, not
-    read from the graph cache ``solve`` used, so a wrong cache cannot vouch for itself.
-    """
-    from tlplan.errors import SolutionError
-    from tlplan.inputs import is_stdin
-    from tlplan.planner import build_specification, load_env
-    from tlplan.verify import Violation, check_document, verify_plan
 
     if is_stdin(problem_file) and is_stdin(solution_file):
         raise SolutionError("only one of the problem and the solution can be read from stdin (-)")
@@ -207,7 +196,9 @@ def plot_command(
     return EXIT_OK
 
 
-def report_rows(rows: list[dict], title: str, csv_file: str | None, plot_file: str | None, quiet: bool) -> None:
+def report_rows(
+    rows: list[dict], title: str, csv_file: str | Path | None, plot_file: str | Path | None, quiet: bool
+) -> None:
     """Rows of a sweep or study out: a table on a terminal, else JSON on stdout
     (and the table on stderr when that is a terminal); CSV to ``csv_file``
     (``-``: stdout, instead of the JSON, as when ``plot_file`` is ``-``)."""

@@ -156,10 +156,11 @@ class RunBudget:
         return (self._process.memory_info().rss - self.rss0) / 1e6
 
     def _watch_memory(self) -> None:
+        limit, main = self.memory_mb or 0.0, threading.main_thread().ident or 0
         while not self._stop.wait(MEMORY_POLL_S):
-            if self.used_mb() > self.memory_mb:
+            if self.used_mb() > limit:
                 _state.limit = "memory"
-                signal.pthread_kill(threading.main_thread().ident, signal.SIGALRM)
+                signal.pthread_kill(main, signal.SIGALRM)
                 return
 
     def _on_alarm(self, signum, frame) -> None:

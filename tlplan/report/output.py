@@ -49,6 +49,7 @@ def check_outputs(targets: Mapping[str, str | Path | None], stdout_default: str 
         that cannot be written, or two outputs onto the same file (or stdout).
     """
     taken: dict[object, str] = {}
+    ident: object
     for option, target in targets.items():
         if target is None and option != stdout_default:
             continue

@@ -127,9 +127,10 @@ def heal_numba_cache() -> None:
             _warn_once("unwritable", f"cannot cache compiled code ({err}); compiling in memory only")
             self._cache = caching.NullCache()
 
-    caching.Cache.load_overload, caching.Cache.save_overload = load_overload, save_overload
-    dispatcher.Dispatcher.enable_caching = enable_caching
-    caching.Cache._tlplan_healing = True
+    setattr(caching.Cache, "load_overload", load_overload)  # noqa: B010 - patching numba's class
+    setattr(caching.Cache, "save_overload", save_overload)  # noqa: B010
+    setattr(dispatcher.Dispatcher, "enable_caching", enable_caching)  # noqa: B010
+    setattr(caching.Cache, "_tlplan_healing", True)  # noqa: B010
 
 
 _warned: set[str] = set()
