@@ -1,17 +1,14 @@
 """No recursion limit on user input: deep formulas, long conjunctions and deep HOA
 guards parse or are refused with a caret (or a clear limit), never a RecursionError.
 
-The formula and HOA guard parsers are being rewritten iteratively (issue 14); until that
-lands, the cases it fixes are expected failures (``strict=False``: they pass once it has).
-The CLI already turns any RecursionError into exit 2 without a traceback.
+The formula and HOA guard parsers are iterative (issue 14); behind them, the CLI turns
+any RecursionError into exit 2 without a traceback.
 """
 
 from __future__ import annotations
 
 import pytest
 from hostile_support import write
-
-PENDING_PARSER = pytest.mark.xfail(strict=False, reason="iterative formula/HOA parsers: issue 14")
 
 GENERIC = "the input is nested too deeply"
 
@@ -24,14 +21,14 @@ def caret_or_success(run) -> bool:
 
 
 FORMULAS = [
-    pytest.param("(" * 5000 + "a" + ")" * 5000, id="5000 nested parentheses", marks=PENDING_PARSER),
+    pytest.param("(" * 5000 + "a" + ")" * 5000, id="5000 nested parentheses"),
     pytest.param("(" * 120 + "a" + ")" * 120, id="120 nested parentheses"),
     pytest.param("!" * 500 + "a", id="500 negations"),
-    pytest.param("X " * 1000 + "a", id="1000 next operators", marks=PENDING_PARSER),
-    pytest.param("F " * 1000 + "a", id="1000 eventually operators", marks=PENDING_PARSER),
-    pytest.param(" & ".join(["F a"] * 20_000), id="20000-term conjunction", marks=PENDING_PARSER),
-    pytest.param(" | ".join(f"p{i}" for i in range(20_000)), id="20000-term disjunction", marks=PENDING_PARSER),
-    pytest.param("(" * 5000 + "a", id="5000 unclosed parentheses", marks=PENDING_PARSER),
+    pytest.param("X " * 1000 + "a", id="1000 next operators"),
+    pytest.param("F " * 1000 + "a", id="1000 eventually operators"),
+    pytest.param(" & ".join(["F a"] * 20_000), id="20000-term conjunction"),
+    pytest.param(" | ".join(["a", "b"] * 10_000), id="20000-term disjunction"),  # one argv string < 128 kB
+    pytest.param("(" * 5000 + "a", id="5000 unclosed parentheses"),
 ]
 
 
@@ -63,8 +60,8 @@ def hoa_with_guard(guard: str) -> str:
 @pytest.mark.parametrize(
     "guard",
     [
-        pytest.param("(" * 5000 + "0" + ")" * 5000, id="5000 nested parentheses", marks=PENDING_PARSER),
-        pytest.param("!" * 5001 + "0", id="5001 negations", marks=PENDING_PARSER),
+        pytest.param("(" * 5000 + "0" + ")" * 5000, id="5000 nested parentheses"),
+        pytest.param("!" * 5001 + "0", id="5001 negations"),
         pytest.param("&".join(["0"] * 20_000), id="20000-term conjunction"),
     ],
 )
