@@ -98,8 +98,8 @@ class TransitionSystem:
             if len(keys) < 2 or bool(np.all(keys[1:] > keys[:-1])):
                 order = (keys, None)
             else:
-                positions = np.argsort(keys, kind="stable")
-                order = (keys[positions], positions)
+                permutation = np.argsort(keys, kind="stable")
+                order = (keys[permutation], permutation)
             self.meta["_key_order"] = order
         sorted_keys, positions = order
         j = int(np.searchsorted(sorted_keys, key))
@@ -148,12 +148,13 @@ class TransitionSystem:
         """The coordinates (as ``pos``) of a walk through ``nodes``, following the street
         geometry of each arc; waiting (a repeated node) adds nothing.  Shape ``(k, 2)``."""
         points = [self.pos[nodes[0]]] if len(nodes) else []
+        geometry_indptr, geometry_points = self.geometry_indptr, self.geometry_points  # set together (ARC_FIELDS)
         for i, j in zip(nodes[:-1], nodes[1:]):
             if i == j:
                 continue
-            if self.geometry_indptr is not None:
+            if geometry_indptr is not None and geometry_points is not None:
                 e = self.arc_index(i, j)
-                points.extend(self.geometry_points[self.geometry_indptr[e] : self.geometry_indptr[e + 1]])
+                points.extend(geometry_points[geometry_indptr[e] : geometry_indptr[e + 1]])
             points.append(self.pos[j])
         return np.array(points, dtype=np.float64).reshape(-1, 2)
 
@@ -253,7 +254,9 @@ def _contains(sorted_nodes: np.ndarray, i: int) -> bool:
     return bool(j < len(sorted_nodes) and sorted_nodes[j] == i)
 
 
-def csr_from_arcs(n: int, tails: np.ndarray, heads: np.ndarray, lengths: np.ndarray, *, with_arcs: bool = False):
+def csr_from_arcs(
+    n: int, tails: np.ndarray, heads: np.ndarray, lengths: np.ndarray, *, with_arcs: bool = False
+) -> tuple[np.ndarray, ...]:
     """Build CSR arrays from arc lists, keeping the shortest of parallel arcs and
     dropping self-loops (the search adds zero-cost waiting itself).
 
@@ -266,12 +269,12 @@ def csr_from_arcs(n: int, tails: np.ndarray, heads: np.ndarray, lengths: np.ndar
     tails, heads = np.asarray(tails, dtype=np.int64), np.asarray(heads, dtype=np.int64)
     lengths = np.asarray(lengths, dtype=np.float64)
     code = tails * n + heads  # one sort key: (tail, head)
-    arcs = np.arange(len(code)) if with_arcs else None
+    arcs = np.arange(len(code)) if with_arcs else None  # not None exactly when with_arcs
     if not (keep := tails != heads).all():
         code, lengths = code[keep], lengths[keep]
-        arcs = arcs[keep] if with_arcs else None
+        arcs = arcs[keep] if arcs is not None else None
     del tails, heads, keep
-    if with_arcs:  # the shortest parallel arc first, so that its index is the one kept
+    if arcs is not None:  # the shortest parallel arc first, so that its index is the one kept
         order = np.lexsort((lengths, code))
         code, lengths, arcs = code[order], lengths[order], arcs[order]
     elif len(code) > 1 and np.any(code[1:] < code[:-1]):
@@ -281,12 +284,12 @@ def csr_from_arcs(n: int, tails: np.ndarray, heads: np.ndarray, lengths: np.ndar
     if len(code) > 1 and np.any(parallel := code[1:] == code[:-1]):
         first = np.flatnonzero(np.concatenate([[True], ~parallel]))
         code, lengths = code[first], np.minimum.reduceat(lengths, first)
-        arcs = arcs[first] if with_arcs else None
+        arcs = arcs[first] if arcs is not None else None
     tails, heads = np.divmod(code, n) if n else (code, code)
     indptr = np.zeros(n + 1, dtype=np.int64)
     np.cumsum(np.bincount(tails, minlength=n), out=indptr[1:])
     csr = indptr, heads.astype(np.int32), lengths
-    return (*csr, arcs) if with_arcs else csr
+    return (*csr, arcs) if arcs is not None else csr
 
 
 #: The optional per-arc fields of a :class:`TransitionSystem` (street geometry, lengths, times).
