@@ -218,7 +218,8 @@ def structure_problem(ts: TransitionSystem) -> str | None:
     problem = _csr_problem(indptr, np.asarray(ts.indices), np.asarray(ts.weights), n, "")
     reverse = ts.meta.get("_reverse")
     if problem is None and reverse is not None:
-        problem = _csr_problem(*(np.asarray(a) for a in reverse), n, "reversed ")
+        reverse_indptr, reverse_indices, reverse_weights = (np.asarray(a) for a in reverse)
+        problem = _csr_problem(reverse_indptr, reverse_indices, reverse_weights, n, "reversed ")
         if problem is None and len(reverse[1]) != len(ts.indices):
             problem = "the reversed graph has another number of arcs"
     if problem is not None:
