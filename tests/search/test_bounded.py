@@ -21,6 +21,7 @@ from tlplan.search.task import ProductTask
 @pytest.fixture(autouse=True)
 def compiled_dijkstra(monkeypatch):
     monkeypatch.setattr(admissible, "backend", lambda n_arcs, n_searches: "compiled")
+    monkeypatch.setattr(admissible.MEMO, "max_bytes", 0)  # a campaign's memo (turned on by other tests) computes whole
 
 
 def local_task(seed: int, spread: int) -> ProductTask:
