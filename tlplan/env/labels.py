@@ -10,7 +10,8 @@ from __future__ import annotations
 
 import warnings
 from collections.abc import Callable
-from typing import Any
+from pathlib import Path
+from typing import Any, cast
 
 import numpy as np
 
@@ -64,7 +65,7 @@ class NodeResolver:
         self.max_snap_m = max_snap_m
         #: Metres from each snapped point to its node, by the key path of its reference (maps in lat/lon).
         self.snap_distances: dict[tuple, np.ndarray] = {}
-        self._tree = None  # a scipy cKDTree, built (and scipy.spatial imported) on first use
+        self._tree: Any = None  # a scipy cKDTree, built (and scipy.spatial imported) on first use
 
     def node(self, value: Any, path: tuple) -> int:
         """The index of one node reference (a cell, an id or ``{point: ...}``)."""
@@ -89,7 +90,8 @@ class NodeResolver:
             for i, pts in zip(missing, found):
                 points[i] = pts
                 self._store_features(source, queries[i], pts)
-        return [self.snap(pts, where) for pts, where in zip(points, query_paths or [path] * len(points))]
+        found_points = cast(list[np.ndarray], points)  # every missing entry was filled in above
+        return [self.snap(pts, where) for pts, where in zip(found_points, query_paths or [path] * len(points))]
 
     def snap(self, points: np.ndarray, path: tuple) -> np.ndarray:
         """:meth:`nearest`, recording each point's snap distance under ``path`` and warning
@@ -146,7 +148,7 @@ class NodeResolver:
         if isinstance(value, bool) or not isinstance(value, (int, str)):
             raise ProblemError(f"expected a node id, got {value!r}", path=path)
         # YAML may hand over 123 for a graph whose ids are strings, or "123" for int ids.
-        candidates = [value, str(value)] if isinstance(value, int) else [value]
+        candidates: list[int | str] = [value, str(value)] if isinstance(value, int) else [value]
         if isinstance(value, str) and value.lstrip("-").isdigit():
             candidates.append(int(value))
         for key in candidates:
@@ -157,18 +159,20 @@ class NodeResolver:
         hint = " (use {point: [lat, lon]} to snap to the nearest node)" if self.ts.kind in ("osm", "graphml") else ""
         raise ProblemError(f"node {value!r} is not in the graph{hint}", path=path)
 
-    def _feature_key(self, source: str, query: TagQuery) -> str:
-        return self.cache.key("features", [source], query=query, kind=self.ts.kind)
+    def _feature_key(self, cache: GraphCache, source: str, query: TagQuery) -> str:
+        return cache.key("features", [Path(source)], query=query, kind=self.ts.kind)
 
     def _cached_features(self, source: str, query: TagQuery) -> np.ndarray | None:
         if self.cache is None:
             return None
-        entry = self.cache.load(self._feature_key(source, query))
+        entry = self.cache.load(self._feature_key(self.cache, source, query))
         return None if entry is None or "points" not in entry else entry["points"]
 
     def _store_features(self, source: str, query: TagQuery, points: np.ndarray) -> None:
         if self.cache is not None:
-            self.cache.store(self._feature_key(source, query), {"points": np.asarray(points, dtype=np.float64)})
+            self.cache.store(
+                self._feature_key(self.cache, source, query), {"points": np.asarray(points, dtype=np.float64)}
+            )
 
 
 def _far_message(points: np.ndarray, metres: np.ndarray, far: np.ndarray, limit: float, path: tuple) -> str:
