@@ -177,9 +177,9 @@ class BDD:
                 results.append(u)
             else:
                 key = (u, v) if u < v else (v, u)
-                r = cache.get(key)
-                if r is not None:
-                    results.append(r)
+                known = cache.get(key)
+                if known is not None:
+                    results.append(known)
                     continue
                 lu, lv = levels[u], levels[v]
                 level = min(lu, lv)
@@ -325,15 +325,16 @@ class BDD:
             # share their rests: print each rest once and prefix it.  A run of
             # such nodes is joined in one go, stored every _RUN nodes, so a
             # 20,000-literal cube is not copied 20,000 times.
-            chain, w = [], u
-            while w not in texts and self._one_sided(w) is not None:
-                chain.append(w)
-                w = self._one_sided(w)[2]
+            chain: list[tuple[int, tuple[int, bool, int]]] = []  # (node, its _one_sided)
+            w = u
+            while w not in texts and (sided := self._one_sided(w)) is not None:
+                chain.append((w, sided))
+                w = sided[2]
             if w not in texts:
                 texts[w] = from_cover(w)
-            base, above, cube = w, [], w in one_cube
-            for i, node in enumerate(reversed(chain)):
-                lit, is_cube, _ = self._one_sided(node)
+            above: list[tuple[str, str]] = []
+            base, cube = w, w in one_cube
+            for i, (node, (lit, is_cube, _)) in enumerate(reversed(chain)):
                 if is_cube and not cube:  # l & (several cubes): distribute
                     texts[node] = from_cover(node)
                     base, above, cube = node, [], node in one_cube
@@ -391,8 +392,8 @@ class BDD:
                     results.append((TRUE, ((),)))
                 elif (lo, up) in memo:
                     results.append(memo[lo, up])
-                elif lo == up and self._one_sided(lo) is not None:
-                    todo += (("prefix", lo), ("solve",) + (self._one_sided(lo)[2],) * 2)
+                elif lo == up and (sided := self._one_sided(lo)) is not None:
+                    todo += (("prefix", lo, sided), ("solve",) + (sided[2],) * 2)
                 else:
                     level = min(self._level[lo], self._level[up])
                     lo0, lo1 = self._cofactors(lo, level)
@@ -411,8 +412,7 @@ class BDD:
                 )
                 todo += (("join", lo, up, level, side0, side1), ("solve", rest, self.apply_and(up0, up1)))
             elif step[0] == "prefix":
-                lo = step[1]
-                literal, is_cube, _ = self._one_sided(lo)
+                _, lo, (literal, is_cube, _) = step
                 below = results.pop()[1]
                 cubes = tuple((literal, *c) for c in below) if is_cube else ((literal,), *below)
                 _check_size(cubes, max_cubes)
@@ -420,11 +420,15 @@ class BDD:
                 results.append(memo[lo, lo])
             else:
                 _, lo, up, level, side0, side1 = step
-                rest = results.pop()
+                rest_cover = results.pop()
                 x, not_x = self._mk(level, FALSE, TRUE), self._mk(level, TRUE, FALSE)
-                f = self.apply_or(self.apply_or(self.apply_and(not_x, side0[0]), self.apply_and(x, side1[0])), rest[0])
+                f = self.apply_or(
+                    self.apply_or(self.apply_and(not_x, side0[0]), self.apply_and(x, side1[0])), rest_cover[0]
+                )
                 cubes = (
-                    tuple((2 * level + 1, *c) for c in side0[1]) + tuple((2 * level, *c) for c in side1[1]) + rest[1]
+                    tuple((2 * level + 1, *c) for c in side0[1])
+                    + tuple((2 * level, *c) for c in side1[1])
+                    + rest_cover[1]
                 )
                 _check_size(cubes, max_cubes)
                 memo[lo, up] = (f, cubes)
