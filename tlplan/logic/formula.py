@@ -394,6 +394,7 @@ def to_text(f: Formula) -> str:
             arg = f"({arg})" if isinstance(g.arg, Binary) else arg
             text = f"{g.op}{'' if g.op == '!' else ' '}{arg}"
         else:
+            assert isinstance(g, Binary)  # the last of the four node kinds
             left, right = texts[id(g.left)], texts[id(g.right)]
             if _needs_parens(g.left, g.op):
                 left = f"({left})"
@@ -458,6 +459,7 @@ def syntactic_classes(f: Formula) -> dict[int, Classes]:
                 "G": Classes(a.safety, False, a.safety),
             }[g.op]
         else:
+            assert isinstance(g, Binary)  # the last of the four node kinds
             c = _binary_classes(g.op, classes[id(g.left)], classes[id(g.right)])
         classes[id(g)] = c
     return classes
@@ -540,6 +542,7 @@ def _nnf_node(g: Formula, neg: bool, parts: list[Formula]) -> Formula:
         if g.op == "!":
             return replace(parts[0], span=span)
         return Unary(_DUAL[g.op] if neg else g.op, parts[0], span=span)
+    assert isinstance(g, Binary)  # the last of the four node kinds
     if g.op == "->":  # !l | r, negated l & !r
         return Binary("&" if neg else "|", *parts, span=span)
     if g.op in ("<->", "xor"):
@@ -587,6 +590,7 @@ def check_cosafe(f: Formula, text: str) -> Formula:
             why = f"'{node.op}' is only allowed between subformulas that are both safety and guarantee (Boolean or X-only)"
         else:
             bad = to_nnf(node, negated)
+            assert isinstance(bad, (Unary, Binary))  # an offender is a G, R or W node
             op = bad.op
             note = "" if _is_spelling_of(quoted, bad) else f"in negation normal form: {to_text(bad)}; "
             why = f"{note}{_WHY[op]}; {_ALLOWED}"

@@ -41,7 +41,7 @@ from tlplan.errors import TlplanError
 from tlplan.guard import DEFAULT_MAX_STATES, states_limit
 from tlplan.logic.bdd import BDD, FALSE, TRUE, GuardTooLargeError, fold_balanced
 from tlplan.logic.dfa import DFA
-from tlplan.logic.formula import Atom, Const, Formula, Unary, check_cosafe, children, parse, postorder, to_text
+from tlplan.logic.formula import Atom, Binary, Const, Formula, Unary, check_cosafe, children, parse, postorder, to_text
 
 # A residual: a set of conjunctions (frozensets of element ids); the empty set
 # is false, the set holding the empty conjunction is true.
@@ -166,8 +166,10 @@ class _Progression:
             return self.boolean(self.literal(g.name, True))
         if isinstance(g, Unary):
             if g.op == "!":
+                assert isinstance(g.arg, Atom)  # in negation normal form only atoms are negated
                 return self.boolean(self.literal(g.arg.name, False))
             return self.unary(g.op, parts[0])
+        assert isinstance(g, Binary)  # the last of the four node kinds
         if g.op in ("&", "|"):
             return self.junction(g.op, tuple(parts))
         return self.until(*parts) if g.op == "U" else self.strong_release(*parts)
