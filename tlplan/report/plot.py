@@ -13,11 +13,15 @@ from __future__ import annotations
 import io
 import math
 import textwrap
+from collections.abc import Sequence
 from pathlib import Path
+from typing import cast
 
 import matplotlib
 import numpy as np
+from matplotlib.artist import Artist
 from matplotlib.collections import LineCollection
+from matplotlib.colors import ListedColormap
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
@@ -327,7 +331,8 @@ def _draw_map(ax, ts, xy: np.ndarray, bounds: tuple[float, float, float, float])
         (segments[:, :, 0] >= x0) & (segments[:, :, 0] <= x1) & (segments[:, :, 1] >= y0) & (segments[:, :, 1] <= y1),
         axis=1,
     )
-    ax.add_collection(LineCollection(segments[inside], colors=STREET_COLOUR, linewidths=0.8, zorder=1))
+    lines = cast(Sequence[np.ndarray], segments[inside])  # a (k, 2, 2) array is k lines; no list of k views
+    ax.add_collection(LineCollection(lines, colors=STREET_COLOUR, linewidths=0.8, zorder=1))
     ax.set_xlim(x0, x1)
     ax.set_ylim(y0, y1)
     if _geographic(ts):
@@ -365,16 +370,21 @@ def _street_segments(ts, xy: np.ndarray) -> np.ndarray:
 def label_colours(n: int) -> list:
     """``n`` distinct label colours, none of them grey (streets) or close to :data:`RELAXATION_COLOUR`."""
     if n <= 8:
-        palette = matplotlib.colormaps["tab10"].colors
+        palette = _palette("tab10")
         return [palette[i] for i in (0, 1, 2, 3, 4, 5, 8, 9)][:n]
-    palette = matplotlib.colormaps["tab20"].colors
+    palette = _palette("tab20")
     usable = [c for i, c in enumerate(palette) if i not in (12, 13, 14, 15)]  # pinks and greys
     return [usable[i % len(usable)] for i in range(n)]
 
 
+def _palette(name: str) -> Sequence[tuple[float, float, float]]:
+    # tab10 and tab20 are ListedColormaps whose colours are RGB tuples.
+    return cast(Sequence[tuple[float, float, float]], cast(ListedColormap, matplotlib.colormaps[name]).colors)
+
+
 def _draw_labels(ax, ts, xy: np.ndarray, grid: bool) -> list:
     props = [p for p in sorted(ts.labels) if len(ts.labels[p])]
-    handles = []
+    handles: list[Artist] = []
     for prop, colour in zip(props, label_colours(len(props))):
         nodes = ts.labels[prop]
         ax.scatter(
