@@ -143,6 +143,23 @@ def test_areas_are_placed_at_osmnx_centroids():
     assert key(ours) == key(np.column_stack([centroids.y, centroids.x]))
 
 
+def test_relations_count_as_their_areas_only():
+    """Liechtenstein's tagged relations: multipolygons (a school, a parking) come again
+    as areas and count once; a hiking route tagged tourism=Balzers is no feature (osmnx
+    drops it too).  Reading them used to fail on the relation, which has no nodes."""
+    import osmnx
+
+    from tlplan.env.osm import feature_points
+
+    tags = {"amenity": "school", "tourism": True}
+    expected = osmnx.features_from_xml(osm_file("liechtenstein.osm.bz2"), tags=tags)
+    with pytest.warns(UserWarning, match="geographic CRS"):
+        centroids = expected.geometry.centroid
+    (ours,) = feature_points(str(osm_file("liechtenstein.osm.pbf")), [tags])
+    key = lambda points: sorted(map(tuple, np.round(points, 6)))  # noqa: E731
+    assert len(ours) == len(expected) and key(ours) == key(np.column_stack([centroids.y, centroids.x]))
+
+
 def test_snap_distances_are_reported_and_far_snaps_warn(tmp_path):
     near, far = [21.8825, -102.2955], [22.5, -102.29]  # far: 60 km north of the extract
     spec = aguascalientes(labels={"a": {"point": near}, "school": {"tags": {"amenity": "school"}}})

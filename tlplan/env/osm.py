@@ -27,6 +27,7 @@ import importlib.metadata
 import re
 from collections.abc import Iterator
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 import osmium
@@ -35,10 +36,13 @@ from tlplan.env.cache import GraphCache
 from tlplan.env.graphs import great_circle, largest_strong_component, strong_part
 from tlplan.env.spec import resolve_file
 from tlplan.env.speeds import chain_travel_times
-from tlplan.env.tags import TagQuery, matches, query_keys
+from tlplan.env.tags import TagQuery, Tags, matches, query_keys
 from tlplan.env.ts import TransitionSystem, csr_from_arcs, select_arcs
 from tlplan.errors import EnvironmentLoadError, ProblemError
 from tlplan.settings import ARC_WEIGHTS, NETWORK_TYPES
+
+if TYPE_CHECKING:
+    from osmium.osm.types import OSMEntity
 
 #: Seconds before an unanswered OpenStreetMap request counts as offline.
 REQUEST_TIMEOUT = 10
@@ -145,7 +149,11 @@ def read_osm(
             raise EnvironmentLoadError(f"{file}: {exc}") from None
         times = None  # a length-weighted map without speed data reports no travel time
     indptr, indices, weights, arcs = csr_from_arcs(
-        len(nodes), new_tails, new_heads, times if weight == "travel_time" else new_lengths, with_arcs=True
+        len(nodes),
+        new_tails,
+        new_heads,
+        times if weight == "travel_time" and times is not None else new_lengths,
+        with_arcs=True,
     )
     # The nodes between an arc's ends: the heads of its chain's segments but the last.
     interior = np.ones(len(chain), dtype=bool)
@@ -185,7 +193,7 @@ def network_conditions(network_type: str) -> list[tuple[str, str | None, str | N
     return conditions
 
 
-def _holds(condition: tuple[str, str | None, str | None], tags: osmium.osm.TagList) -> bool:
+def _holds(condition: tuple[str, str | None, str | None], tags: Tags) -> bool:
     key, op, value = condition
     actual = tags.get(key)
     if op is None:
@@ -194,7 +202,7 @@ def _holds(condition: tuple[str, str | None, str | None], tags: osmium.osm.TagLi
         return actual == value
     if op == "!=":
         return actual != value
-    found = actual is not None and re.search(value, actual) is not None
+    found = actual is not None and value is not None and re.search(value, actual) is not None  # ~ has a value
     return found if op == "~" else not found
 
 
@@ -218,11 +226,11 @@ class _Way:
 
 def _highway_ways(file: Path) -> Iterator[_Way]:
     for obj in _objects(file, osmium.filter.KeyFilter("highway")):
-        if obj.is_way():
+        if isinstance(obj, osmium.osm.Way):  # what obj.is_way() tests
             yield _Way(obj, file)
 
 
-def _objects(file: Path, *filters: object, areas: bool = False) -> Iterator[osmium.osm.OSMObject]:
+def _objects(file: Path, *filters: object, areas: bool = False) -> Iterator[OSMEntity]:
     """The objects of ``file`` with node locations, turning reader failures into EnvironmentLoadError."""
     try:
         processor = osmium.FileProcessor(str(file)).with_locations()
@@ -247,13 +255,13 @@ def _segments(ways: list[_Way], bidirectional: bool):
         way_of += [w] * len(way.refs)
         forward.append(True)
         backward.append(not one_way)
-    refs, way_of = np.array(refs, dtype=np.int64), np.array(way_of, dtype=np.int64)
-    ids, node = np.unique(refs, return_inverse=True)
+    way_index = np.array(way_of, dtype=np.int64)
+    ids, node = np.unique(np.array(refs, dtype=np.int64), return_inverse=True)
     node_lat, node_lon = np.zeros(len(ids)), np.zeros(len(ids))
     node_lat[node], node_lon[node] = lat, lon
     # A segment joins consecutive nodes of one way; repeated nodes (as osmnx's groupby) are skipped.
-    seg = (way_of[1:] == way_of[:-1]) & (node[1:] != node[:-1])
-    u, v, w = node[:-1][seg], node[1:][seg], way_of[1:][seg]
+    seg = (way_index[1:] == way_index[:-1]) & (node[1:] != node[:-1])
+    u, v, w = node[:-1][seg], node[1:][seg], way_index[1:][seg]
     two_way = np.array(backward)[w]
     tails = np.concatenate([u, v[two_way]])
     heads = np.concatenate([v, u[two_way]])
@@ -304,15 +312,15 @@ def simplify(n: int, tails: np.ndarray, heads: np.ndarray, lengths: np.ndarray):
             new_h.append(cur)
             new_l.append(total)
             chain_ptr.append(len(chain))
-    new_t, new_h = np.array(new_t, dtype=np.int64), np.array(new_h, dtype=np.int64)
+    new_tails, new_heads = np.array(new_t, dtype=np.int64), np.array(new_h, dtype=np.int64)
     kept = np.zeros(n, dtype=bool)
-    kept[new_t] = kept[new_h] = True
+    kept[new_tails] = kept[new_heads] = True
     nodes = np.flatnonzero(kept)
     renumber = np.cumsum(kept) - 1
     return (
         nodes,
-        renumber[new_t],
-        renumber[new_h],
+        renumber[new_tails],
+        renumber[new_heads],
         np.array(new_l, dtype=np.float64),
         np.array(chain_ptr, dtype=np.int64),
         np.array(chain, dtype=np.int64),
@@ -351,25 +359,29 @@ def feature_points(source: str, queries: list[TagQuery]) -> list[np.ndarray]:
     keys = query_keys(queries)
     found: list[list[tuple[float, float]]] = [[] for _ in queries]
     for obj in _objects(Path(source), osmium.filter.KeyFilter(*keys), areas=True):
-        if obj.is_way() and obj.is_closed():
-            continue  # it comes again as an area
+        if isinstance(obj, osmium.osm.Relation) or (isinstance(obj, osmium.osm.Way) and obj.is_closed()):
+            continue  # it comes again as an area (a multipolygon), or is not a feature (a route)
+        assert not isinstance(obj, osmium.osm.Changeset)  # a map file holds none
         hits = [i for i, q in enumerate(queries) if matches(obj.tags, q)]
-        if hits:
-            point = _feature_point(obj)
-            for i in hits if point is not None else ():
+        if hits and (point := _feature_point(obj)) is not None:
+            for i in hits:
                 found[i].append(point)
     return [np.array(points, dtype=np.float64).reshape(-1, 2) for points in found]
 
 
-def _feature_point(obj: osmium.osm.OSMObject) -> tuple[float, float] | None:
-    if obj.is_node():
+def _feature_point(obj: osmium.osm.Node | osmium.osm.Way | osmium.osm.Area) -> tuple[float, float] | None:
+    if isinstance(obj, osmium.osm.Node):
         return (obj.location.lat, obj.location.lon) if obj.location.valid() else None
     import shapely  # lazy, with osmnx (which depends on it)
 
-    rings = [(outer, list(obj.inner_rings(outer))) for outer in obj.outer_rings()] if obj.is_area() else []
-    points = [_lon_lat(outer) for outer, _ in rings] if obj.is_area() else [_lon_lat(obj.nodes)]
+    is_area = isinstance(obj, osmium.osm.Area)
+    if isinstance(obj, osmium.osm.Area):
+        rings = [(outer, list(obj.inner_rings(outer))) for outer in obj.outer_rings()]
+        points = [_lon_lat(outer) for outer, _ in rings]
+    else:
+        rings, points = [], [_lon_lat(obj.nodes)]
     try:
-        if obj.is_area():
+        if is_area:
             shape = shapely.MultiPolygon([(_lon_lat(outer), [_lon_lat(i) for i in inners]) for outer, inners in rings])
         else:
             shape = shapely.LineString(points[0])

@@ -7,8 +7,7 @@ matches a feature that satisfies *any* of them, as osmnx's does.
 
 from __future__ import annotations
 
-from collections.abc import Mapping
-from typing import Any
+from typing import Any, Protocol
 
 from tlplan.errors import ProblemError
 
@@ -30,7 +29,13 @@ def check_query(query: Any, path: tuple) -> TagQuery:
     return query
 
 
-def matches(tags: Mapping[str, str], query: TagQuery) -> bool:
+class Tags(Protocol):
+    """A feature's tags as they are read: a dict, or osmium's ``TagList``."""
+
+    def get(self, key: str, /) -> str | None: ...
+
+
+def matches(tags: Tags, query: TagQuery) -> bool:
     """Whether a feature with ``tags`` satisfies ``query``."""
     for key, wanted in query.items():
         value = tags.get(key)
