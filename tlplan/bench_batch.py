@@ -24,7 +24,7 @@ from pathlib import Path
 
 import yaml
 
-from tlplan.bench import WORKLOADS, run_solve, synthetic_graph, synthetic_problem
+from tlplan.bench import WORKLOADS, _machine, run_solve, synthetic_graph, synthetic_problem
 
 #: The gammas of the workloads campaign: the paper heuristic's fast range on 378k (seconds a search), so
 #: that the campaign measures how cells are run more than the searches themselves.
@@ -128,7 +128,16 @@ def run_batch_bench(
         single = time_solves(cells[:1], cache_dir, time_limit, "one `tlplan solve`")
         sweeps[axis] = (heuristic, values, batches, solves, single)
 
-    text = report(workloads, sweeps, command=_command(), n_nodes=n_nodes, seed=seed)
+    text = report(
+        workloads,
+        sweeps,
+        command=_command(),
+        machine=_machine(),
+        n_nodes=n_nodes,
+        seed=seed,
+        campaign_gammas=CAMPAIGN_GAMMAS,
+        sweep_workload=SWEEP_WORKLOAD,
+    )
     if output is not None:
         from tlplan.report.output import write_atomic
 

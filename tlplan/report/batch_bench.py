@@ -53,10 +53,18 @@ def sweep_table(batches, solves, single) -> list[str]:
     ]
 
 
-def report(workloads: list, sweeps: dict, command: str, n_nodes: int, seed: int) -> str:
-    from tlplan.bench import _machine
-    from tlplan.bench_batch import CAMPAIGN_GAMMAS, SWEEP_WORKLOAD
-
+def report(
+    workloads: list,
+    sweeps: dict,
+    *,
+    command: str,
+    machine: str,
+    n_nodes: int,
+    seed: int,
+    campaign_gammas: tuple[float, ...],
+    sweep_workload: str,
+) -> str:
+    """The Markdown report; the runner passes in everything it shows (this module imports no runner)."""
     lines = [
         "# Campaign benchmarks (`tlplan batch`)",
         "",
@@ -64,7 +72,7 @@ def report(workloads: list, sweeps: dict, command: str, n_nodes: int, seed: int)
         "See [batch.md](batch.md) for `tlplan batch`, [benchmarks.md](benchmarks.md) for single solves.",
         "",
         f"- command: `{command}`",
-        f"- machine: {_machine()}; shared with other work while measured — the load averages"
+        f"- machine: {machine}; shared with other work while measured — the load averages"
         " (1 minute, before → after each row) say how busy it was",
         f"- date: {datetime.date.today().isoformat()}",
         f"- synthetic graph: {n_nodes:,} nodes, seed {seed} (the workloads of benchmarks.md)",
@@ -72,14 +80,14 @@ def report(workloads: list, sweeps: dict, command: str, n_nodes: int, seed: int)
         " Dask cluster inside its wall time, `--workers 0` runs the cells in its own process without one;"
         " each `tlplan solve` loads the graph and the JIT cache itself",
         "",
-        f"## Six workloads × {len(CAMPAIGN_GAMMAS)} gammas",
+        f"## Six workloads × {len(campaign_gammas)} gammas",
         "",
-        f"The paper heuristic at γ = {', '.join(f'{g:g}' for g in CAMPAIGN_GAMMAS)} on each Table I workload:"
+        f"The paper heuristic at γ = {', '.join(f'{g:g}' for g in campaign_gammas)} on each Table I workload:"
         f" {len(workloads[0].rows)} cells. Costs agree across the three ways: {_agree(workloads)}.",
         "",
         *workloads_table(workloads),
         "",
-        f"## Sweeps of one workload ({SWEEP_WORKLOAD})",
+        f"## Sweeps of one workload ({sweep_workload})",
         "",
     ]
     for axis, (heuristic, values, batches, solves, single) in sweeps.items():
