@@ -9,6 +9,15 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[2]
 PROBLEMS = ROOT / "problems"
 
+#: A search long enough to be interrupted (h0 on a 400 x 400 grid, three places in order).
+LONG_SEARCH = """\
+environment:
+  grid: {size: [400, 400], connectivity: 8}
+  labels: {a: [[399, 399]], b: [[0, 399]], c: [[399, 0]]}
+  start: [0, 0]
+formula: "F (a & F (b & F c))"
+"""
+
 
 @dataclass
 class Completed:

@@ -11,7 +11,7 @@ import time
 from pathlib import Path
 
 import pytest
-from cli_support import PROBLEMS, ROOT, write
+from cli_support import LONG_SEARCH, PROBLEMS, ROOT, write
 
 from tlplan.batch import load_campaign, pending_cells
 from tlplan.report.rows import read_rows
@@ -65,17 +65,8 @@ def test_batch_without_dask_exits_2_unless_in_process_and_a_bad_campaign_exits_2
     assert tlplan("batch", campaign, "-o", tmp_path / "results.txt").code == 2
 
 
-BIG = """\
-environment:
-  grid: {size: [400, 400], connectivity: 8}
-  labels: {a: [[399, 399]], b: [[0, 399]], c: [[399, 0]]}
-  start: [0, 0]
-formula: "F (a & F (b & F c))"
-"""
-
-
 def test_ctrl_c_stops_the_campaign_keeping_finished_rows(tmp_path, cache_dir):
-    write(tmp_path / "big.yaml", BIG)
+    write(tmp_path / "big.yaml", LONG_SEARCH)
     campaign = write(
         tmp_path / "campaign.yaml",
         f"problems: [{PROBLEMS / 'grid20.yaml'}]\ncells:\n  - {{problem: big.yaml, heuristic: zero, engine: reference}}\n",

@@ -8,19 +8,11 @@ import subprocess
 import sys
 import time
 
-from cli_support import ROOT, write
-
-BIG = """\
-environment:
-  grid: {size: [400, 400], connectivity: 8}
-  labels: {a: [[399, 399]], b: [[0, 399]], c: [[399, 0]]}
-  start: [0, 0]
-formula: "F (a & F (b & F c))"
-"""
+from cli_support import LONG_SEARCH, ROOT, write
 
 
 def test_sigint_exits_130_without_partial_output(tmp_path):
-    problem = write(tmp_path / "big.yaml", BIG)
+    problem = write(tmp_path / "big.yaml", LONG_SEARCH)
     out = tmp_path / "plan.json"
     env = dict(os.environ, XDG_CACHE_HOME=str(tmp_path / "cache"))
     proc = subprocess.Popen(

@@ -29,14 +29,19 @@ def test_xml_and_pbf_give_the_same_graph(network_type):
     assert np.array_equal(from_xml.pos, from_pbf.pos)
 
 
-def test_graph_is_the_strong_core_of_osmnx_graph():
-    """Same nodes and shortest arcs as osmnx: its graph of the filtered ways, largest SCC, simplified."""
-    file = osm_file("aguascalientes.osm.bz2")
+def _osmnx_drive_core(file):
+    """osmnx's graph of the file's drive ways: largest strongly connected component, simplified."""
     ways = set(_drive_way_ids(file))
     graph = osmnx.graph_from_xml(file, simplify=False, retain_all=True)
     graph.remove_edges_from([(u, v, k) for u, v, k, d in graph.edges(keys=True, data=True) if d["osmid"] not in ways])
     graph.remove_nodes_from([n for n in list(graph) if graph.degree(n) == 0])
-    graph = osmnx.simplify_graph(osmnx.truncate.largest_component(graph, strongly=True))
+    return osmnx.simplify_graph(osmnx.truncate.largest_component(graph, strongly=True))
+
+
+def test_graph_is_the_strong_core_of_osmnx_graph():
+    """Same nodes and shortest arcs as osmnx: its graph of the filtered ways, largest SCC, simplified."""
+    file = osm_file("aguascalientes.osm.bz2")
+    graph = _osmnx_drive_core(file)
     expected = {}
     for u, v, d in graph.edges(data=True):
         if u != v:
@@ -49,11 +54,7 @@ def test_graph_is_the_strong_core_of_osmnx_graph():
 def test_arcs_keep_the_street_geometry_and_travel_times_of_osmnx():
     """Each arc's points are osmnx's edge geometry; its travel time osmnx's add_edge_speeds/travel_times."""
     file = osm_file("aguascalientes.osm.bz2")
-    ways = set(_drive_way_ids(file))
-    graph = osmnx.graph_from_xml(file, simplify=False, retain_all=True)
-    graph.remove_edges_from([(u, v, k) for u, v, k, d in graph.edges(keys=True, data=True) if d["osmid"] not in ways])
-    graph.remove_nodes_from([n for n in list(graph) if graph.degree(n) == 0])
-    graph = osmnx.simplify_graph(osmnx.truncate.largest_component(graph, strongly=True))
+    graph = _osmnx_drive_core(file)
     osmnx.add_edge_travel_times(osmnx.add_edge_speeds(graph))
     ts = read_osm(file, "drive")
     assert ts.meta["weight"] == "length" and np.array_equal(ts.arc_length_m, ts.weights)
