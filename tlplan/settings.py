@@ -51,6 +51,10 @@ EXIT_INTERRUPT = 130  # Ctrl-C (SIGINT); SIGTERM is 128 + 15 = 143 (tlplan.guard
 #: Exit status of each plan status (``tlplan solve``).
 STATUS_EXIT = {"optimal": EXIT_OK, "feasible": EXIT_OK, "infeasible": EXIT_INFEASIBLE, "limit": EXIT_LIMIT}
 
+#: The keys of a sweep row, in order (``tlplan.studies`` computes rows, ``tlplan.report.sweep``
+#: renders them; a study adds ``variant`` and ``states`` in front).
+ROW_KEYS = ("heuristic", "gamma", "status", "cost", "rel_error", "expanded", "pushed", "runtime_s")
+
 
 class _Preferences(Protocol):
     """What :func:`resolve_search` reads from a problem (a :class:`tlplan.problem.Problem`)."""

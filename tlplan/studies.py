@@ -1,7 +1,7 @@
 """Sweeps and studies: the paper heuristic against h0 (the paper's Figs. 3, 6 and 7).
 
 Every function here returns *rows*: flat dicts, one per search, with the keys of
-:data:`ROW_KEYS` (a study adds ``variant`` and ``states`` in front).  The h0 row
+:data:`tlplan.settings.ROW_KEYS` (a study adds ``variant`` and ``states`` in front).  The h0 row
 (``heuristic`` ``"zero"``, ``gamma`` None) is the reference of the rows after it:
 ``rel_error`` is ``(J - J_h0) / J_h0``.  ``tlplan.report.sweep`` renders rows.
 """
@@ -20,9 +20,6 @@ from tlplan.planner import Planning, build, run_search
 from tlplan.problem import MAX_GRID_CELLS, Problem
 from tlplan.search.limits import Limits
 from tlplan.settings import DEFAULT_ENGINE, EXIT_INFEASIBLE, EXIT_OK
-
-#: The keys of a sweep row, in order.
-ROW_KEYS = ("heuristic", "gamma", "status", "cost", "rel_error", "expanded", "pushed", "runtime_s")
 
 #: Called once after each search with a short description of it.
 Progress = Callable[[str], None]

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from cli_support import PROBLEMS, write
 
-from tlplan.report.sweep import ROW_KEYS
+from tlplan.settings import ROW_KEYS
 
 TINY = """\
 name: tiny

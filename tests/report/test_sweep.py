@@ -7,7 +7,8 @@ from report_problems import GRID_PROBLEM, planning_of
 
 from tlplan.errors import TlplanError
 from tlplan.report.sweep import rows_csv
-from tlplan.studies import ROW_KEYS, parse_gammas, parse_values, relative_error, study, sweep_gamma, vary_problem
+from tlplan.settings import ROW_KEYS
+from tlplan.studies import parse_gammas, parse_values, relative_error, study, sweep_gamma, vary_problem
 
 
 @pytest.mark.parametrize(

@@ -1,6 +1,6 @@
 """``tlplan sweep-gamma`` and ``tlplan study`` as campaigns: their cells, run in this process
 or on Dask workers (``--workers N``) by the same cell runner as ``tlplan batch``, and
-their rows (:data:`tlplan.report.sweep.ROW_KEYS`) from the cells' results.
+their rows (:data:`tlplan.settings.ROW_KEYS`) from the cells' results.
 """
 
 from __future__ import annotations

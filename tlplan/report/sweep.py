@@ -5,9 +5,7 @@ from __future__ import annotations
 import csv
 import io
 
-from tlplan.studies import ROW_KEYS
-
-__all__ = ["ROW_KEYS", "rows_csv", "rows_table"]
+__all__ = ["rows_csv", "rows_table"]
 
 
 def rows_csv(rows: list[dict]) -> str:
