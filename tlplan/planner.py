@@ -13,7 +13,7 @@ from pathlib import Path
 from tlplan import guard
 from tlplan.env import load_environment
 from tlplan.env.ts import TransitionSystem
-from tlplan.errors import AutomatonError
+from tlplan.errors import AutomatonError, ProblemError
 from tlplan.logic.dfa import DFA
 from tlplan.problem import Problem
 from tlplan.relax.product import RelaxedAutomaton, relaxed_product
@@ -75,8 +75,13 @@ def wfse_of(relaxations) -> WFSE:
 
 def load_env(problem: Problem, cache_dir: Path | None = None, use_cache: bool = True) -> TransitionSystem:
     """The problem's environment; load errors point at its ``environment.<kind>`` line."""
+    if problem.environment is None:
+        raise ProblemError(
+            "this problem has no environment (its graph was given in Python: pass the plan's own)",
+            path=("environment",),
+        )
     with problem.located(("environment", problem.env_kind)):
-        return load_environment(problem.environment, problem.base_dir, cache_dir, use_cache=use_cache)
+        return load_environment(problem.environment, cache_dir, use_cache=use_cache)
 
 
 def build(

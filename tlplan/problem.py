@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import dataclasses
 import re
-from collections.abc import Mapping
+from collections.abc import Iterable, Mapping
 from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -45,6 +45,19 @@ from tlplan.schema import (
     show,
 )
 from tlplan.settings import ARC_WEIGHTS, DEFAULT_LAMBDA, DEFAULT_NETWORK_TYPE, ENV_KINDS, HEURISTICS, NETWORK_TYPES
+from tlplan.specs import (
+    DimacsSpec,
+    EnvironmentSpec,
+    GraphmlSpec,
+    GridSpec,
+    LabelRef,
+    MapSpec,
+    NodeRef,
+    OsmSpec,
+    PointRef,
+    RandomLabelsSpec,
+    TagRef,
+)
 
 __all__ = ["Problem", "load_problem", "parse_problem", "task_problem", "with_overrides", "PROP_PATTERN"]
 
@@ -59,7 +72,7 @@ MAX_GRID_CELLS = 10_000_000
 
 PROP = Str(PROP_PATTERN, what=f"a proposition name matching {PROP_PATTERN}")
 FILE = Str(what="a file name")
-SPEED = Number(min=0, what="a speed in km/h > 0")  # 0 is refused by the loader
+SPEED = Number(above=0, what="a speed in km/h > 0")
 CELL = Tuple(Int(min=0), Int(min=0), what="a [row, col] cell of integers >= 0")
 
 
@@ -274,12 +287,14 @@ class Problem:
         Its folder (absolute); relative file names resolve against it.
     name : str
         ``name:`` or the file's stem.
-    environment : dict
-        The validated ``environment:`` mapping, defaults filled in (``labels``
-        ``{}``, grid ``connectivity`` 4 and ``obstacles`` ``[]``, osm
-        ``network_type`` ``"drive"`` and ``weight`` ``"length"``, graphml ``weight`` ``"length"``,
-        random_labels ``seed`` 0 and ``exclude_start`` true); a label given as
-        one entry becomes a one-item list.  File names are as written.
+    environment : EnvironmentSpec or None
+        The validated ``environment:`` mapping as a typed spec
+        (:mod:`tlplan.specs`), defaults filled in (no labels, grid
+        ``connectivity`` 4, osm ``network_type`` ``"drive"`` and ``weight``
+        ``"length"``, graphml ``weight`` ``"length"``, random_labels ``seed`` 0
+        and ``exclude_start`` true); a label given as one entry becomes a
+        one-entry tuple, relative file names are joined to ``base_dir``.  None
+        for a :func:`task_problem` (its environment is built elsewhere).
     formula : str or None
         The formula text (None when the formula is an automaton file).
     hoa_path : Path or None
@@ -302,7 +317,7 @@ class Problem:
     path: Path
     base_dir: Path
     name: str
-    environment: dict
+    environment: EnvironmentSpec | None
     formula: str | None
     hoa_path: Path | None
     relaxations: list | dict | None
@@ -317,7 +332,7 @@ class Problem:
     @property
     def env_kind(self) -> str:
         """``"grid"``, ``"osm"``, ``"graphml"`` or ``"dimacs"``; ``"graph"`` for a :func:`task_problem`."""
-        return next((k for k in ENV_KINDS if k in self.environment), "graph")
+        return "graph" if self.environment is None else self.environment.kind
 
     def line_of(self, path) -> int:
         """The line of ``path`` (or of its deepest prefix written in the file)."""
@@ -335,7 +350,7 @@ class Problem:
         (see :meth:`locate`)::
 
             with problem.located(("environment",)):
-                ts = load_environment(problem.environment, problem.base_dir, cache)
+                ts = load_environment(problem.environment, cache_dir)
         """
         try:
             yield self
@@ -412,7 +427,7 @@ def task_problem(
             path=Path(f"<{name}>"),
             base_dir=Path.cwd(),
             name=top["name"],
-            environment={"labels": dict(labels or {})},
+            environment=None,
             formula=top["formula"],
             hoa_path=None,
             relaxations=top["relaxations"],
@@ -424,7 +439,7 @@ def task_problem(
         )
     except ProblemError as err:
         raise doc.locate(err) from None
-    problem.warnings = _warnings(problem, doc, labels_at=("labels",), warn_unused=warn_unused)
+    problem.warnings = _warnings(problem, doc, dict(labels or {}), labels_at=("labels",), warn_unused=warn_unused)
     return problem
 
 
@@ -494,7 +509,7 @@ def _build(doc: LocatedYAML, path: Path, base_dir: Path, default_name: str) -> P
         path=path,
         base_dir=base_dir,
         name=top.get("name") or default_name,
-        environment=env,
+        environment=_environment_spec(env, kind, base_dir),
         formula=formula,
         hoa_path=hoa_path,
         relaxations=top["relaxations"],
@@ -505,15 +520,77 @@ def _build(doc: LocatedYAML, path: Path, base_dir: Path, default_name: str) -> P
         formula_atoms=atoms,
         source=doc,
     )
-    problem.warnings = _warnings(problem, doc)
+    random_props = env["random_labels"]["counts"] if "random_labels" in env else {}
+    problem.warnings = _warnings(problem, doc, env["labels"], random_props)
     return problem
 
 
-def _existing_file(name: str, base_dir: Path, where: tuple) -> Path:
+def _environment_spec(env: dict, kind: str, base_dir: Path) -> EnvironmentSpec:
+    """The typed spec of a validated ``environment:`` mapping (relative file names joined to ``base_dir``)."""
+    random = env.get("random_labels")
+    return EnvironmentSpec(
+        map=_map_spec(kind, env[kind], base_dir),
+        start=_node_spec(env["start"]),
+        labels={prop: tuple(_label_spec(entry) for entry in entries) for prop, entries in env["labels"].items()},
+        random_labels=None
+        if random is None
+        else RandomLabelsSpec(
+            counts={prop: c if isinstance(c, int) else (c[0], c[1]) for prop, c in random["counts"].items()},
+            seed=random["seed"],
+            exclude_start=random["exclude_start"],
+        ),
+        max_snap_m=env.get("max_snap_m"),
+    )
+
+
+def _map_spec(kind: str, options: dict, base_dir: Path) -> MapSpec:
+    def file(key: str) -> Path | None:
+        return _joined(options[key], base_dir) if key in options else None
+
+    if kind == "grid":
+        return GridSpec(
+            size=(options["size"][0], options["size"][1]),
+            connectivity=options["connectivity"],
+            obstacles=tuple((r, c) for r, c in options["obstacles"]),
+            obstacle_rects=tuple((r0, c0, r1, c1) for r0, c0, r1, c1 in options.get("obstacle_rects", [])),
+        )
+    if kind == "osm":
+        speeds = options.get("speeds")
+        fallback = options.get("fallback_speed")
+        return OsmSpec(
+            file=file("file"),
+            place=options.get("place"),
+            network_type=options["network_type"],
+            weight=options["weight"],
+            speeds={highway: float(kmh) for highway, kmh in speeds.items()} if speeds else None,
+            fallback_speed=None if fallback is None else float(fallback),
+        )
+    if kind == "graphml":
+        return GraphmlSpec(file=_joined(options["file"], base_dir), weight=options["weight"])
+    return DimacsSpec(graph=_joined(options["graph"], base_dir), coordinates=file("coordinates"))
+
+
+def _joined(name: str, base_dir: Path) -> Path:
+    """A file name of the problem as its loader opens it: ``~`` expanded, relative to ``base_dir``."""
     file = Path(name).expanduser()
-    if not file.is_absolute():
-        file = base_dir / file
-    file = file.resolve()
+    return file if file.is_absolute() else base_dir / file
+
+
+def _node_spec(value: Any) -> NodeRef:
+    """A validated start or label node: a cell (a list on grids), a node id or ``{point: [...]}``."""
+    if isinstance(value, dict):
+        return PointRef((value["point"][0], value["point"][1]))
+    if isinstance(value, list):
+        return (value[0], value[1])
+    return value
+
+
+def _label_spec(value: Any) -> LabelRef:
+    return TagRef(value["tags"]) if isinstance(value, dict) and "tags" in value else _node_spec(value)
+
+
+def _existing_file(name: str, base_dir: Path, where: tuple) -> Path:
+    file = _joined(name, base_dir).resolve()
     if file.is_dir():
         fail(f"{name!r} is a directory, not a file (resolved to {file})", where)
     if not file.exists():
@@ -600,18 +677,24 @@ def _hoa_atoms(path: Path) -> tuple[str, ...] | None:
 
 
 def _warnings(
-    problem: Problem, doc: LocatedYAML, labels_at: tuple = ("environment", "labels"), warn_unused: bool = True
+    problem: Problem,
+    doc: LocatedYAML,
+    labels: Mapping[str, list],
+    random_props: Iterable[str] = (),
+    labels_at: tuple = ("environment", "labels"),
+    warn_unused: bool = True,
 ) -> list[str]:
     """Propositions that occur in one place only (they can have no effect).
 
-    ``labels_at`` is where the labels are written; ``warn_unused`` False keeps
-    quiet about labels no formula or rule uses (labels read from node attributes).
+    ``labels`` are the written ones (proposition -> entries), ``random_props``
+    those of ``random_labels``; ``labels_at`` is where the labels are written;
+    ``warn_unused`` False keeps quiet about labels no formula or rule uses
+    (labels read from node attributes).
     """
-    env = problem.environment
     labelled: dict[str, tuple] = {}
-    for prop in env["labels"]:
+    for prop in labels:
         labelled[prop] = labels_at + (prop,)
-    for prop in (env.get("random_labels") or {}).get("counts", {}):
+    for prop in random_props:
         labelled.setdefault(prop, ("environment", "random_labels", "counts", prop))
     edits: list[tuple[str | None, str | None, tuple]] = []  # (from, to, key path)
     relax = problem.relaxations
@@ -630,7 +713,7 @@ def _warnings(
     def warn(where, text):
         out.append((doc.line_of(where), doc.message(text, where)))
 
-    for prop, cells in env["labels"].items():
+    for prop, cells in labels.items():
         if not cells:
             warn(labels_at + (prop,), f"proposition {prop!r} has an empty list: it holds nowhere")
     for prop, where in labelled.items():

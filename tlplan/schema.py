@@ -399,11 +399,11 @@ def _bounds(kind, lo, hi):
 
 
 class Number(Validator):
-    """A finite int or float (booleans are not numbers)."""
+    """A finite int or float (booleans are not numbers) in ``[min, max]``, and ``> above``."""
 
-    def __init__(self, min=None, max=None, what=None):
-        self.min, self.max = min, max
-        self.what = what or _bounds("a number", min, max)
+    def __init__(self, min=None, max=None, what=None, above=None):
+        self.min, self.max, self.above = min, max, above
+        self.what = what or (f"a number > {above}" if above is not None else _bounds("a number", min, max))
 
     def accepts(self, x):
         return _is_number(x)
@@ -414,6 +414,7 @@ class Number(Validator):
             or not (math.isfinite(x) if isinstance(x, float) else abs(x) <= _MAX_FLOAT)
             or (self.min is not None and x < self.min)
             or (self.max is not None and x > self.max)
+            or (self.above is not None and x <= self.above)
         ):
             self.expected(x, path, doc)
         return x

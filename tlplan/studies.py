@@ -8,7 +8,6 @@ Every function here returns *rows*: flat dicts, one per search, with the keys of
 
 from __future__ import annotations
 
-import copy
 import dataclasses
 import math
 import re
@@ -20,6 +19,7 @@ from tlplan.planner import Planning, build, run_search
 from tlplan.problem import MAX_GRID_CELLS, Problem
 from tlplan.search.limits import Limits
 from tlplan.settings import DEFAULT_ENGINE, EXIT_INFEASIBLE, EXIT_OK
+from tlplan.specs import GridSpec
 
 #: Called once after each search with a short description of it.
 Progress = Callable[[str], None]
@@ -154,17 +154,17 @@ def vary_problem(problem: Problem, seed: int | None = None, side: int | None = N
     ValueListError
         For a seed on a problem without ``random_labels`` or a size on a non-grid problem.
     """
-    env = copy.deepcopy(problem.environment)
+    env = problem.environment
     if seed is not None:
-        if not env.get("random_labels"):
+        if env is None or env.random_labels is None:
             raise ValueListError(f"{problem.path}: --seeds needs environment.random_labels in the problem")
-        env["random_labels"]["seed"] = seed
+        env = dataclasses.replace(env, random_labels=dataclasses.replace(env.random_labels, seed=seed))
     if side is not None:
-        if "grid" not in env:
+        if env is None or not isinstance(env.map, GridSpec):
             raise ValueListError(f"{problem.path}: --sizes needs a grid environment, not {problem.env_kind}")
         if side * side > MAX_GRID_CELLS:
             raise ValueListError(f"--sizes: a {side}x{side} grid has more than {MAX_GRID_CELLS:,} cells")
-        env["grid"]["size"] = [side, side]
+        env = dataclasses.replace(env, map=dataclasses.replace(env.map, size=(side, side)))
     return dataclasses.replace(problem, environment=env)
 
 

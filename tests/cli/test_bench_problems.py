@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import dataclasses
+
 import pytest
 from cli_support import PROBLEMS
 
@@ -27,5 +29,5 @@ def test_the_city_problems_are_the_shipped_ones(tmp_path, workload):
     generated = load_problem(city_problem(workload, SHARED_OSM.resolve(), tmp_path))
     shipped = load_problem(PROBLEMS / workload.city_problem)
     assert generated.files == shipped.files  # the same extract
-    generated.environment["osm"]["file"] = shipped.environment["osm"]["file"]
-    same_task(generated, shipped)
+    osm = dataclasses.replace(generated.environment.map, file=shipped.environment.map.file)
+    same_task(dataclasses.replace(generated, environment=dataclasses.replace(generated.environment, map=osm)), shipped)

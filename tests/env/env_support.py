@@ -1,4 +1,5 @@
-"""Helpers of the env tests: the OSM extracts of ``../shared/data/osm`` (read in place, never copied)."""
+"""Helpers of the env tests: the OSM extracts of ``../shared/data/osm`` (read in place, never copied),
+and environments written as a problem file's ``environment:`` mapping."""
 
 from __future__ import annotations
 
@@ -7,7 +8,10 @@ from pathlib import Path
 
 import pytest
 
+from tlplan.env import load_environment
 from tlplan.env.ts import TransitionSystem
+from tlplan.problem import parse_problem
+from tlplan.specs import EnvironmentSpec
 
 OSM_DIR = Path(os.environ.get("TLPLAN_OSM_DIR", Path(__file__).resolve().parents[3] / "shared" / "data" / "osm"))
 
@@ -31,3 +35,16 @@ def count_calls(monkeypatch: pytest.MonkeyPatch, module: object, name: str) -> l
     real = getattr(module, name)
     monkeypatch.setattr(module, name, lambda *args: calls.append(args) or real(*args))
     return calls
+
+
+def environment_of(mapping: dict, base_dir: Path) -> EnvironmentSpec:
+    """The typed spec of an ``environment:`` mapping, validated as in a problem file
+    (relative file names against ``base_dir``)."""
+    environment = parse_problem({"environment": mapping, "formula": "F a"}, base_dir).environment
+    assert environment is not None
+    return environment
+
+
+def load_mapping(mapping: dict, base_dir: Path, cache_dir: Path | None = None) -> TransitionSystem:
+    """:func:`tlplan.env.load_environment` of an ``environment:`` mapping."""
+    return load_environment(environment_of(mapping, base_dir), cache_dir)

@@ -6,11 +6,12 @@ import pytest
 
 from tlplan.env.cache import GraphCache, default_cache_dir
 from tlplan.env.grid import load_grid
+from tlplan.specs import GridSpec
 
 
 @pytest.fixture
 def ts():
-    return load_grid({"size": [4, 5], "obstacles": [[1, 1]]})
+    return load_grid(GridSpec(size=(4, 5), obstacles=((1, 1),)))
 
 
 def test_default_directory_follows_xdg(monkeypatch, tmp_path):

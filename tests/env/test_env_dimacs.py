@@ -1,11 +1,12 @@
 import numpy as np
 import pytest
-from env_support import count_calls
+from env_support import count_calls, load_mapping
 
 from tlplan.env import dimacs, load_environment
 from tlplan.env.dimacs import read_dimacs, write_dimacs
 from tlplan.env.synthetic import road_network
 from tlplan.errors import EnvironmentLoadError, ProblemError
+from tlplan.specs import DimacsSpec, EnvironmentSpec
 
 GR = """c a tiny graph
 p sp 4 6
@@ -45,7 +46,7 @@ def test_without_coordinates_positions_are_zero(tiny):
 
 def test_load_environment_with_ids_and_relative_paths(tiny):
     spec = {"dimacs": {"graph": "g.gr", "coordinates": "g.co"}, "labels": {"a": [3, "4"]}, "start": 2}
-    ts = load_environment(spec, tiny, tiny / "cache")
+    ts = load_mapping(spec, tiny, tiny / "cache")
     assert ts.start == 1 and ts.labels["a"].tolist() == [2, 3]
     assert ts.meta["source"] == str(tiny / "g.gr")
 
@@ -53,7 +54,7 @@ def test_load_environment_with_ids_and_relative_paths(tiny):
 def test_unknown_node_id_is_a_problem_error(tiny):
     spec = {"dimacs": {"graph": "g.gr"}, "labels": {"a": [3, 99]}, "start": 1}
     with pytest.raises(ProblemError, match="node 99 is not in the graph") as info:
-        load_environment(spec, tiny, tiny / "cache")
+        load_mapping(spec, tiny, tiny / "cache")
     assert info.value.path == ("environment", "labels", "a", 1)
 
 
@@ -81,8 +82,10 @@ def test_corrupt_coordinates(tiny):
 
 
 def test_missing_file(tmp_path):
-    with pytest.raises(EnvironmentLoadError, match="no such file"):
-        load_environment({"dimacs": {"graph": "nope.gr"}, "start": 1}, tmp_path, tmp_path)
+    """The problem layer checks its files exist; the loader checks again when it opens them."""
+    spec = EnvironmentSpec(map=DimacsSpec(graph=tmp_path / "nope.gr"), start=1)
+    with pytest.raises(EnvironmentLoadError, match="nope.gr: no such file"):
+        load_environment(spec, tmp_path)
 
 
 def test_write_then_read_round_trips(tmp_path):
@@ -97,12 +100,12 @@ def test_write_then_read_round_trips(tmp_path):
 def test_second_load_comes_from_the_cache(tiny, monkeypatch):
     calls = count_calls(monkeypatch, dimacs, "read_dimacs")
     spec = {"dimacs": {"graph": "g.gr", "coordinates": "g.co"}, "start": 1}
-    first = load_environment(spec, tiny, tiny / "cache")
-    second = load_environment(spec, tiny, tiny / "cache")
+    first = load_mapping(spec, tiny, tiny / "cache")
+    second = load_mapping(spec, tiny, tiny / "cache")
     assert len(calls) == 1
     assert np.array_equal(second.keys, first.keys) and np.array_equal(second.weights, first.weights)
     (tiny / "g.gr").write_text(GR.replace("a 3 4 1", "a 3 4 2"))  # new content, new entry
-    assert load_environment(spec, tiny, tiny / "cache").neighbours(2)[1].tolist() == [2.0]
+    assert load_mapping(spec, tiny, tiny / "cache").neighbours(2)[1].tolist() == [2.0]
     assert len(calls) == 2
 
 

@@ -2,9 +2,8 @@ import networkx as nx
 import numpy as np
 import osmnx
 import pytest
-from env_support import arc_set, osm_file
+from env_support import arc_set, load_mapping, osm_file
 
-from tlplan.env import load_environment
 from tlplan.env.graphml import read_graphml
 from tlplan.errors import EnvironmentLoadError, ProblemError
 
@@ -30,7 +29,7 @@ def test_undirected_graph_gets_both_directions_and_string_ids_stay(tmp_path):
     graph.add_node("a", x=9.5, y=47.1)
     graph.add_node("b", x=9.6, y=47.2)
     graph.add_edge("a", "b", length=3)
-    ts = load_environment({"graphml": {"file": str(write(tmp_path, graph))}, "start": "b"}, tmp_path, tmp_path)
+    ts = load_mapping({"graphml": {"file": str(write(tmp_path, graph))}, "start": "b"}, tmp_path, tmp_path)
     assert arc_set(ts) == {("a", "b", 3.0), ("b", "a", 3.0)}
     assert ts.pos.tolist() == [[47.1, 9.5], [47.2, 9.6]] and ts.keys[ts.start] == "b"
 
@@ -53,7 +52,7 @@ def test_osmnx_graphml_round_trip(tmp_path):
         "start": {"point": [37.81, -122.29]},
         "labels": {"s": [{"tags": {"highway": "traffic_signals"}}]},
     }
-    assert len(load_environment(spec, tmp_path, tmp_path).labels["s"]) > 0
+    assert len(load_mapping(spec, tmp_path, tmp_path).labels["s"]) > 0
 
 
 @pytest.mark.parametrize(
@@ -72,5 +71,5 @@ def test_corrupt_file_and_bad_weight_option(tmp_path):
     with pytest.raises(EnvironmentLoadError, match="bad.graphml: not a readable GraphML file"):
         read_graphml(tmp_path / "bad.graphml")
     with pytest.raises(ProblemError) as info:
-        load_environment({"graphml": {"file": "bad.graphml", "weight": 3}, "start": 1}, tmp_path, tmp_path)
+        load_mapping({"graphml": {"file": "bad.graphml", "weight": 3}, "start": 1}, tmp_path, tmp_path)
     assert info.value.path == ("environment", "graphml", "weight")

@@ -1,13 +1,15 @@
+import re
 import warnings
 
 import numpy as np
 import pytest
-from env_support import osm_file
+from env_support import load_mapping, osm_file
 
 from tlplan.env import LabelWarning, SnapWarning, load_environment
 from tlplan.env.labels import NodeResolver
 from tlplan.env.osm import read_osm
 from tlplan.errors import ProblemError
+from tlplan.specs import EnvironmentSpec, OsmSpec, PointRef
 
 GRID = {"grid": {"size": [10, 10], "obstacles": [[0, 1]]}, "start": [0, 0]}
 
@@ -18,9 +20,9 @@ def aguascalientes(**extra):
 
 def test_random_labels_are_deterministic_and_on_free_nodes(tmp_path):
     spec = GRID | {"labels": {"a": [[5, 5]]}, "random_labels": {"seed": 7, "counts": {"a": 1, "b": [1, 4], "c": 3}}}
-    first = load_environment(spec, tmp_path, tmp_path)
-    second = load_environment(spec, tmp_path, tmp_path)
-    other = load_environment(
+    first = load_mapping(spec, tmp_path, tmp_path)
+    second = load_mapping(spec, tmp_path, tmp_path)
+    other = load_mapping(
         spec | {"random_labels": {"seed": 8, "counts": {"a": 1, "b": [1, 4], "c": 3}}}, tmp_path, tmp_path
     )
     assert {p: v.tolist() for p, v in first.labels.items()} == {p: v.tolist() for p, v in second.labels.items()}
@@ -37,7 +39,7 @@ def test_random_labels_may_use_the_start(tmp_path):
         "start": [0, 0],
         "random_labels": {"seed": 1, "counts": {"a": 2}, "exclude_start": False},
     }
-    assert load_environment(spec, tmp_path, tmp_path).labels["a"].tolist() == [0, 1]
+    assert load_mapping(spec, tmp_path, tmp_path).labels["a"].tolist() == [0, 1]
 
 
 @pytest.mark.parametrize(
@@ -51,27 +53,27 @@ def test_random_labels_may_use_the_start(tmp_path):
 )
 def test_bad_random_labels(tmp_path, random, path):
     with pytest.raises(ProblemError) as info:
-        load_environment(GRID | {"random_labels": random}, tmp_path, tmp_path)
+        load_mapping(GRID | {"random_labels": random}, tmp_path, tmp_path)
     assert info.value.path == path
 
 
 def test_tags_points_and_ids_mix(tmp_path):
     ts = read_osm(osm_file("aguascalientes.osm.pbf"))
-    node = ts.keys[17]
+    node = int(ts.keys[17])
     spec = aguascalientes(
         labels={
             "school": {"tags": {"amenity": ["school", "college"]}},
             "shop": [node, {"point": ts.pos[3].tolist()}, {"tags": {"shop": True}}],
         }
     )
-    env = load_environment(spec, tmp_path, tmp_path)
+    env = load_mapping(spec, tmp_path, tmp_path)
     assert 5 < len(env.labels["school"]) <= 17  # 14 + 2 + 1 features, some snap to the same node
     assert {17, 3} <= set(env.labels["shop"].tolist()) and len(env.labels["shop"]) > 2
 
 
 def test_tag_query_matching_nothing_warns(tmp_path):
     with pytest.warns(LabelWarning, match="environment.labels.fuel.0: no feature matches"):
-        env = load_environment(aguascalientes(labels={"fuel": [{"tags": {"amenity": "fuel"}}]}), tmp_path, tmp_path)
+        env = load_mapping(aguascalientes(labels={"fuel": [{"tags": {"amenity": "fuel"}}]}), tmp_path, tmp_path)
     assert env.labels["fuel"].tolist() == []
 
 
@@ -79,27 +81,36 @@ def test_tag_features_are_cached(tmp_path, monkeypatch):
     from tlplan.env import osm
 
     spec = aguascalientes(labels={"s": {"tags": {"amenity": "school"}}})
-    first = load_environment(spec, tmp_path, tmp_path)
+    first = load_mapping(spec, tmp_path, tmp_path)
     monkeypatch.setattr(osm, "_objects", lambda *a, **k: pytest.fail("the file was read again"))
-    assert load_environment(spec, tmp_path, tmp_path).labels["s"].tolist() == first.labels["s"].tolist()
+    assert load_mapping(spec, tmp_path, tmp_path).labels["s"].tolist() == first.labels["s"].tolist()
 
 
 @pytest.mark.parametrize(
     ("labels", "path", "message"),
     [
-        ({"a": [{"tags": {}}]}, ("environment", "labels", "a", 0, "tags"), "non-empty mapping"),
-        ({"a": [{"tags": {"amenity": 3}}]}, ("environment", "labels", "a", 0, "tags"), "amenity"),
-        ({"a": [{"point": [121.0, 3.0]}]}, ("environment", "labels", "a", 0, "point"), "not a [lat, lon]"),
-        ({"a": [{"where": 1}]}, ("environment", "labels", "a", 0), "expected a node"),
-        ({"a": [{"tags": {"shop": True}, "near": 3}]}, ("environment", "labels", "a", 0), "only the key 'tags'"),
+        ({"a": [{"tags": {}}]}, ("environment", "labels", "a", 0, "tags"), "expected a tag query like {amenity: fuel}"),
+        ({"a": [{"tags": {"amenity": 3}}]}, ("environment", "labels", "a", 0, "tags", "amenity"), "a list of strings"),
+        ({"a": [{"point": [121.0, 3.0]}]}, ("environment", "labels", "a", 0, "point"), "a [lat, lon] point in degrees"),
+        ({"a": [{"where": 1}]}, ("environment", "labels", "a", 0), "unknown key 'where'"),
+        ({"a": [{"tags": {"shop": True}, "near": 3}]}, ("environment", "labels", "a", 0), "unknown key 'near'"),
         ({"a": [12]}, ("environment", "labels", "a", 0), "node 12 is not in the graph (use {point"),
         ({"a": [True]}, ("environment", "labels", "a", 0), "expected a node id"),
     ],
 )
 def test_bad_map_labels(tmp_path, labels, path, message):
     with pytest.raises(ProblemError) as info:
-        load_environment(aguascalientes(labels=labels), tmp_path, tmp_path)
+        load_mapping(aguascalientes(labels=labels), tmp_path, tmp_path)
     assert info.value.path == path and message in str(info.value)
+
+
+def test_points_on_a_lat_lon_map_are_in_degrees(tmp_path):
+    """The problem layer checks osm points; a GraphML map's are [y, x] until the loader knows its crs."""
+    osm = OsmSpec(file=osm_file("aguascalientes.osm.pbf"))
+    spec = EnvironmentSpec(map=osm, start=PointRef((21.88, -102.29)), labels={"a": (PointRef((121, 3)),)})
+    with pytest.raises(ProblemError, match=re.escape("point [121, 3] is not a [lat, lon] in degrees")) as info:
+        load_environment(spec, tmp_path)
+    assert info.value.path == ("environment", "labels", "a", 0, "point")
 
 
 def test_nearest_uses_great_circle_distance():
@@ -123,7 +134,7 @@ def test_liechtenstein_city_labels(tmp_path, liechtenstein):
             }.items()
         },
     }
-    env = load_environment(spec, tmp_path, tmp_path)
+    env = load_mapping(spec, tmp_path, tmp_path)
     assert 10 <= len(env.labels["fuel"]) <= 14 and len(env.labels["bakery"]) == 8 and len(env.labels["books"]) == 3
 
 
@@ -164,7 +175,7 @@ def test_snap_distances_are_reported_and_far_snaps_warn(tmp_path):
     near, far = [21.8825, -102.2955], [22.5, -102.29]  # far: 60 km north of the extract
     spec = aguascalientes(labels={"a": {"point": near}, "school": {"tags": {"amenity": "school"}}})
     with pytest.warns(SnapWarning, match=r"environment.start: \[22.5, -102.29\] is 6\d.\d km from the nearest node"):
-        env = load_environment(spec | {"start": {"point": far}}, tmp_path, tmp_path)
+        env = load_mapping(spec | {"start": {"point": far}}, tmp_path, tmp_path)
     assert env.snapping["start"]["snap_distance_m"] > 60_000 and env.snapping["max_snap_m"] == 250
     school = env.snapping["labels"]["school"]
     assert school["features"] >= school["nodes"] == len(env.labels["school"]) > 0
@@ -172,7 +183,7 @@ def test_snap_distances_are_reported_and_far_snaps_warn(tmp_path):
     assert env.snapping["labels"]["a"]["features"] == 1
     with warnings.catch_warnings():
         warnings.simplefilter("error", SnapWarning)  # a looser threshold: no warning
-        env = load_environment(spec | {"max_snap_m": 100_000, "start": {"point": far}}, tmp_path, tmp_path)
+        env = load_mapping(spec | {"max_snap_m": 100_000, "start": {"point": far}}, tmp_path, tmp_path)
     assert env.snapping["max_snap_m"] == 100_000
-    grid = load_environment(GRID, tmp_path, tmp_path)
+    grid = load_mapping(GRID, tmp_path, tmp_path)
     assert grid.snapping == {}

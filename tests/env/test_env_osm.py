@@ -6,13 +6,14 @@ import osmium
 import osmnx
 import pytest
 import requests
-from env_support import arc_set, count_calls, osm_file
+from env_support import arc_set, count_calls, load_mapping, osm_file
 from scipy.sparse import csr_matrix
 from scipy.sparse.csgraph import connected_components
 
 from tlplan.env import load_environment, osm
 from tlplan.env.osm import network_conditions, read_osm
 from tlplan.errors import EnvironmentLoadError, ProblemError
+from tlplan.specs import EnvironmentSpec, OsmSpec
 
 
 def strongly_connected(ts) -> bool:
@@ -76,17 +77,17 @@ def test_arcs_keep_the_street_geometry_and_travel_times_of_osmnx():
 
 def test_travel_time_weights_and_speed_overrides(tmp_path):
     spec = {"file": str(osm_file("aguascalientes.osm.pbf")), "weight": "travel_time"}
-    fastest = load_environment({"osm": spec, "start": {"point": [21.88, -102.29]}}, tmp_path, tmp_path)
+    fastest = load_mapping({"osm": spec, "start": {"point": [21.88, -102.29]}}, tmp_path, tmp_path)
     assert fastest.meta["weight"] == "travel_time" and np.array_equal(fastest.weights, fastest.arc_time_s)
     speed_kph = fastest.arc_length_m / fastest.arc_time_s * 3.6
     assert np.all((5 < speed_kph) & (speed_kph < 130))
     slow = {**spec, "speeds": {"residential": 5.0}, "fallback_speed": 7.0}
-    slowed = load_environment({"osm": slow, "start": {"point": [21.88, -102.29]}}, tmp_path, tmp_path)
+    slowed = load_mapping({"osm": slow, "start": {"point": [21.88, -102.29]}}, tmp_path, tmp_path)
     assert slowed.arc_time_s.sum() > fastest.arc_time_s.sum()
     with pytest.raises(ProblemError, match="speed in km/h > 0"):
-        load_environment({"osm": {**spec, "speeds": {"residential": 0}}, "start": 1}, tmp_path, tmp_path)
-    with pytest.raises(ProblemError, match="weight must be one of length, travel_time"):
-        load_environment({"osm": {**spec, "weight": "time"}, "start": 1}, tmp_path, tmp_path)
+        load_mapping({"osm": {**spec, "speeds": {"residential": 0}}, "start": 1}, tmp_path, tmp_path)
+    with pytest.raises(ProblemError, match="expected one of 'length', 'travel_time', got 'time'"):
+        load_mapping({"osm": {**spec, "weight": "time"}, "start": 1}, tmp_path, tmp_path)
 
 
 def _drive_way_ids(file):
@@ -139,13 +140,16 @@ def test_corrupt_files(tmp_path, name, content):
 
 
 def test_missing_file_and_bad_options(tmp_path):
-    with pytest.raises(EnvironmentLoadError, match="no such file"):
-        load_environment({"osm": {"file": "none.osm.pbf"}, "start": 1}, tmp_path, tmp_path)
+    with pytest.raises(EnvironmentLoadError, match="none.osm.pbf: no such file"):
+        load_environment(EnvironmentSpec(map=OsmSpec(file=tmp_path / "none.osm.pbf"), start=1), tmp_path)
+    with pytest.raises(ProblemError, match="place must be a place name") as info:
+        load_mapping({"osm": {"place": "  "}, "start": 1}, tmp_path, tmp_path)
+    assert info.value.path == ("environment", "osm", "place")
     with pytest.raises(ProblemError) as info:
-        load_environment({"osm": {"file": "x.osm", "network_type": "boat"}, "start": 1}, tmp_path, tmp_path)
+        load_mapping({"osm": {"file": "x.osm", "network_type": "boat"}, "start": 1}, tmp_path, tmp_path)
     assert info.value.path == ("environment", "osm", "network_type")
-    with pytest.raises(ProblemError, match="exactly one of file"):
-        load_environment({"osm": {"network_type": "walk"}, "start": 1}, tmp_path, tmp_path)
+    with pytest.raises(ProblemError, match="exactly one of the keys file, place"):
+        load_mapping({"osm": {"network_type": "walk"}, "start": 1}, tmp_path, tmp_path)
 
 
 def test_cache_hit_skips_the_reader(tmp_path, monkeypatch):
@@ -154,11 +158,11 @@ def test_cache_hit_skips_the_reader(tmp_path, monkeypatch):
         osm_file("west-oakland.osm.bz2"), tmp_path / "wo.osm.bz2"
     )  # a temporary copy, to test keying by content
     spec = {"osm": {"file": str(osm_file("west-oakland.osm.bz2"))}, "start": {"point": [37.81, -122.29]}}
-    first = load_environment(spec, tmp_path, tmp_path / "cache")
-    copy = load_environment(spec | {"osm": {"file": "wo.osm.bz2"}}, tmp_path, tmp_path / "cache")
+    first = load_mapping(spec, tmp_path, tmp_path / "cache")
+    copy = load_mapping(spec | {"osm": {"file": "wo.osm.bz2"}}, tmp_path, tmp_path / "cache")
     assert len(calls) == 1 and np.array_equal(copy.keys, first.keys)
     assert copy.meta["source"] == str(tmp_path / "wo.osm.bz2")
-    load_environment(spec | {"osm": {"file": "wo.osm.bz2", "network_type": "walk"}}, tmp_path, tmp_path / "cache")
+    load_mapping(spec | {"osm": {"file": "wo.osm.bz2", "network_type": "walk"}}, tmp_path, tmp_path / "cache")
     assert len(calls) == 2
 
 
@@ -177,7 +181,7 @@ def test_offline_place_fails_fast_with_a_clear_message(tmp_path, monkeypatch):
         EnvironmentLoadError,
         match=r"could not reach OpenStreetMap to download 'Vaduz, Liechtenstein' \(offline\?\); use `file:`",
     ):
-        load_environment({"osm": {"place": "Vaduz, Liechtenstein"}, "start": 1}, tmp_path, tmp_path / "cache")
+        load_mapping({"osm": {"place": "Vaduz, Liechtenstein"}, "start": 1}, tmp_path, tmp_path / "cache")
     assert seen == {"timeout": osm.REQUEST_TIMEOUT, "folder": str(tmp_path / "cache" / "osmnx"), "cache": True}
     assert osmnx.settings.requests_timeout == before
 
@@ -196,7 +200,7 @@ def test_place_graph_keeps_its_strong_core(tmp_path, monkeypatch):
         ]
     )
     monkeypatch.setattr(osmnx, "graph_from_place", lambda place, **kw: graph)
-    ts = load_environment({"osm": {"place": "Somewhere"}, "start": {"point": [47.0, 9.5]}}, tmp_path, tmp_path)
+    ts = load_mapping({"osm": {"place": "Somewhere"}, "start": {"point": [47.0, 9.5]}}, tmp_path, tmp_path)
     assert ts.kind == "osm" and list(ts.keys) == [1, 2, 3] and ts.keys[ts.start] == 1
     assert ts.pos[0].tolist() == [47.0, 9.5]
 
@@ -213,7 +217,7 @@ def test_place_graph_keeps_osmnx_geometry_and_travel_times(tmp_path, monkeypatch
     graph.add_edge(2, 1, geometry=LineString(bend.coords[::-1]), **street)
     monkeypatch.setattr(osmnx, "graph_from_place", lambda place, **kw: graph)
     spec = {"osm": {"place": "Somewhere", "weight": "travel_time"}, "start": 1}
-    ts = load_environment(spec, tmp_path, tmp_path)
+    ts = load_mapping(spec, tmp_path, tmp_path)
     assert ts.arc_time_s.tolist() == [pytest.approx(150 / (30 / 3.6))] * 2 and np.array_equal(ts.weights, ts.arc_time_s)
     assert ts.path_points([0, 1]).tolist() == [[47.0, 9.5], [47.0005, 9.5005], [47.001, 9.5]]
     assert ts.path_points([1, 0]).tolist() == [[47.001, 9.5], [47.0005, 9.5005], [47.0, 9.5]]
@@ -225,7 +229,7 @@ def test_unknown_place(tmp_path, monkeypatch):
 
     monkeypatch.setattr(osmnx, "graph_from_place", nowhere)
     with pytest.raises(EnvironmentLoadError, match="no usable 'walk' network for 'Atlantis'"):
-        load_environment({"osm": {"place": "Atlantis", "network_type": "walk"}, "start": 1}, tmp_path, tmp_path)
+        load_mapping({"osm": {"place": "Atlantis", "network_type": "walk"}, "start": 1}, tmp_path, tmp_path)
 
 
 @pytest.mark.slow
@@ -233,8 +237,8 @@ def test_unknown_place(tmp_path, monkeypatch):
 def test_liechtenstein_loads_and_then_comes_from_the_cache(tmp_path, name, liechtenstein, monkeypatch):
     spec = {"osm": {"file": str(osm_file(name))}, "start": {"point": [47.141, 9.521]}}
     calls = count_calls(monkeypatch, osm, "read_osm")
-    ts = load_environment(spec, tmp_path, tmp_path)
-    again = load_environment(spec, tmp_path, tmp_path)
+    ts = load_mapping(spec, tmp_path, tmp_path)
+    again = load_mapping(spec, tmp_path, tmp_path)
     assert len(calls) == 1  # the second load comes from the cache
     assert arc_set(ts) == arc_set(again) == arc_set(liechtenstein)
     assert strongly_connected(ts)

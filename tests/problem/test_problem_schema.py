@@ -3,6 +3,16 @@
 import pytest
 
 from tlplan.problem import load_problem
+from tlplan.specs import (
+    DimacsSpec,
+    EnvironmentSpec,
+    GraphmlSpec,
+    GridSpec,
+    OsmSpec,
+    PointRef,
+    RandomLabelsSpec,
+    TagRef,
+)
 
 TOP_KEYS = "environment, formula, name, relaxations, lambda, gamma, heuristic"
 
@@ -10,11 +20,11 @@ TOP_KEYS = "environment, formula, name, relaxations, lambda, gamma, heuristic"
 def test_the_example_loads(files, base):
     p = files.load(base)
     assert p.name == "supermarket"
-    assert p.environment == {
-        "grid": {"size": [20, 20], "connectivity": 4, "obstacles": [[3, 4]]},
-        "labels": {"bread_s": [[5, 7]], "ice_cream_s": [[12, 3]], "bread_bakery": [[2, 2]]},
-        "start": [0, 0],
-    }
+    assert p.environment == EnvironmentSpec(
+        map=GridSpec(size=(20, 20), connectivity=4, obstacles=((3, 4),)),
+        labels={"bread_s": ((5, 7),), "ice_cream_s": ((12, 3),), "bread_bakery": ((2, 2),)},
+        start=(0, 0),
+    )
     assert p.env_kind == "grid"
     assert p.formula == "F bread_s & F ice_cream_s"
     assert p.hoa_path is None
@@ -35,11 +45,8 @@ def test_defaults(files):
         formula: F a
         """)
     assert p.name == "problem"
-    assert p.environment == {
-        "grid": {"size": [3, 4], "connectivity": 4, "obstacles": []},
-        "labels": {},
-        "start": [0, 0],
-    }
+    assert p.environment == EnvironmentSpec(map=GridSpec(size=(3, 4)), start=(0, 0))
+    assert p.environment.labels == {} and p.environment.random_labels is None and p.environment.max_snap_m is None
     assert p.relaxations is None and p.lam == 1.0 and p.gamma is None and p.heuristic is None
     assert isinstance(p.lam, float)
 
@@ -310,7 +317,7 @@ def test_bad_rectangle(files, base):
 
 def test_random_labels(files, base):
     p = files.load(base.replace("  start:", "  random_labels: {seed: 7, counts: {a: 1, b: [1, 4]}}\n  start:"))
-    assert p.environment["random_labels"] == {"seed": 7, "counts": {"a": 1, "b": [1, 4]}, "exclude_start": True}
+    assert p.environment.random_labels == RandomLabelsSpec(counts={"a": 1, "b": (1, 4)}, seed=7, exclude_start=True)
 
 
 @pytest.mark.parametrize(
@@ -353,10 +360,17 @@ def test_osm_file_relative_to_problem(files, tmp_path):
         "problems/p.yaml",
     )
     p = load_problem("problems/p.yaml")
-    assert p.environment["osm"] == {"file": "../maps/li.osm.pbf", "network_type": "drive", "weight": "length"}
+    base = (tmp_path / "problems").resolve()
+    assert p.environment.map == OsmSpec(file=base / "../maps/li.osm.pbf", network_type="drive", weight="length")
     assert p.files == {("environment", "osm", "file"): (tmp_path / "maps" / "li.osm.pbf").resolve()}
-    assert p.environment["labels"]["fuel"] == [{"tags": {"amenity": "fuel"}}]
-    assert p.environment["start"] == {"point": [47.14, 9.52]}
+    assert p.environment.labels["fuel"] == (TagRef({"amenity": "fuel"}),)
+    assert p.environment.labels["home"] == (
+        123,
+        "n7",
+        PointRef((47.1, 9.5)),
+        TagRef({"shop": ["bakery", "pastry"], "building": True}),
+    )
+    assert p.environment.start == PointRef((47.14, 9.52))
     assert p.base_dir == (tmp_path / "problems").resolve()
 
 
@@ -438,7 +452,8 @@ def test_dimacs(files, tmp_path):
         "  start: 1\nformula: F a & F b\n"
     )
     assert p.env_kind == "dimacs"
-    assert p.environment["labels"] == {"a": [1, 2], "b": [5]}
+    assert p.environment.map == DimacsSpec(graph=tmp_path / "X.gr", coordinates=tmp_path / "X.co")
+    assert p.environment.labels == {"a": (1, 2), "b": (5,)}
     assert set(p.files) == {("environment", "dimacs", "graph"), ("environment", "dimacs", "coordinates")}
     msg = files.error(
         "environment:\n  dimacs: {graph: X.gr}\n  labels: {a: {tags: {amenity: fuel}}}\n  start: 1\nformula: F a\n"
@@ -449,8 +464,8 @@ def test_dimacs(files, tmp_path):
 def test_graphml(files, tmp_path):
     (tmp_path / "city.graphml").write_text("")
     p = files.load("environment:\n  graphml: {file: city.graphml}\n  start: '42'\nformula: F a\n")
-    assert p.environment["graphml"] == {"file": "city.graphml", "weight": "length"}
-    assert p.environment["start"] == "42"
+    assert p.environment.map == GraphmlSpec(file=tmp_path / "city.graphml", weight="length")
+    assert p.environment.start == "42"
 
 
 # -- formula given as an automaton and explicit WFSE ---------------------------------------------
@@ -575,8 +590,8 @@ def test_osm_weights_speeds_and_snap_threshold(files, tmp_path):
         """
     files.write(text, "p.yaml")
     p = load_problem("p.yaml")
-    assert p.environment["osm"]["weight"] == "travel_time" and p.environment["max_snap_m"] == 100
-    assert p.environment["osm"]["speeds"] == {"residential": 30}
+    assert p.environment.map.weight == "travel_time" and p.environment.max_snap_m == 100
+    assert p.environment.map.speeds == {"residential": 30.0} and p.environment.map.fallback_speed == 50.0
     msg = files.error(text.replace("travel_time", "fastest"))
     assert "environment.osm.weight" in msg and "length" in msg and "travel_time" in msg
     assert "a speed in km/h" in files.error(text.replace("residential: 30", "residential: fast"))

@@ -94,7 +94,7 @@ def test_study_varies_seeds_and_sizes(tmp_path):
     ]
     rows = study(problem, {"seed": [1, 2]}, gamma=10, cache_dir=tmp_path)
     assert [r["variant"] for r in rows] == [1, 1, 2, 2]
-    assert problem.environment["random_labels"]["seed"] == 3  # the original is untouched
+    assert problem.environment.random_labels.seed == 3  # the original is untouched
 
 
 def test_variants_need_the_right_problem(grid_planning):

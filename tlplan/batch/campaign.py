@@ -217,7 +217,8 @@ class _Resolver:
     def _crossed(self, file: Path) -> list[Cell]:
         problem = self._problem(file)
         seeds = self.spec.get("seeds") or [None]
-        if seeds != [None] and not isinstance(problem, str) and not problem.environment.get("random_labels"):
+        env = None if isinstance(problem, str) else problem.environment
+        if seeds != [None] and env is not None and env.random_labels is None:
             self.warnings.append(f"{self.path}: seeds: {self._shown(file)} has no random_labels; it runs unseeded")
             seeds = [None]
         cells = []

@@ -1,7 +1,8 @@
 """Environments: grids, OpenStreetMap extracts, GraphML and DIMACS graphs.
 
 Every loader returns a :class:`~tlplan.env.ts.TransitionSystem`;
-:func:`load_environment` reads the ``environment:`` mapping of a problem file.
+:func:`load_environment` builds the environment of a problem (its typed
+:class:`~tlplan.specs.EnvironmentSpec`).
 """
 
 from __future__ import annotations
@@ -20,31 +21,25 @@ from tlplan.env.labels import (
     SnapWarning,
     random_labels,
     resolve_labels,
-    resolve_start,
     snap_summary,
 )
-from tlplan.env.spec import require_mapping
 from tlplan.env.ts import TransitionSystem, structure_problem
-from tlplan.errors import EnvironmentLoadError, ProblemError
-from tlplan.settings import ENV_KINDS as KINDS
+from tlplan.errors import EnvironmentLoadError
+from tlplan.specs import EnvironmentSpec, MapSpec
 
 __all__ = ["LabelWarning", "SnapWarning", "TransitionSystem", "load_environment"]
 
 _PATH = ("environment",)
 
 
-def load_environment(
-    spec: dict, base_dir: Path, cache_dir: Path | None = None, use_cache: bool = True
-) -> TransitionSystem:
-    """Build the labelled transition system of a problem's ``environment:`` mapping.
+def load_environment(spec: EnvironmentSpec, cache_dir: Path | None = None, use_cache: bool = True) -> TransitionSystem:
+    """Build the labelled transition system of a problem's environment.
 
     Parameters
     ----------
-    spec : dict
-        Exactly one of ``grid``, ``osm``, ``graphml``, ``dimacs``; ``labels``,
-        optional ``random_labels``, ``start`` and ``max_snap_m`` (see ``docs/environments.md``).
-    base_dir : Path
-        Relative file names are relative to it (the problem file's folder).
+    spec : EnvironmentSpec
+        The typed ``environment:`` of a problem (:attr:`tlplan.problem.Problem.environment`,
+        see :mod:`tlplan.specs` and ``docs/environments.md``).
     cache_dir : Path, optional
         Where converted graphs are cached; default ``$XDG_CACHE_HOME/tlplan``.
     use_cache : bool
@@ -58,47 +53,35 @@ def load_environment(
     Raises
     ------
     ProblemError
-        A semantic mistake in ``spec``; ``.path`` is its key path.
+        A reference the map does not have (a cell outside the grid or on an obstacle,
+        an unknown node id, a tag query on a grid...); ``.path`` is its key path.
     EnvironmentLoadError
         A missing, corrupt or unusable map file.
     """
-    spec = require_mapping(spec, _PATH)
-    kinds = [k for k in KINDS if k in spec]
-    if len(kinds) != 1:
-        found = ", ".join(kinds) or "none"
-        raise ProblemError(f"give exactly one of {', '.join(KINDS)} (found: {found})", path=_PATH)
-    kind = kinds[0]
     cache = GraphCache(cache_dir, enabled=use_cache)
-    options = require_mapping(spec[kind], _PATH + (kind,))
-    ts = _loaders()[kind](options, Path(base_dir), cache, _PATH + (kind,))
+    ts = _load_map(spec.map, cache, _PATH + (spec.kind,))
     problem = structure_problem(ts)
     if problem is not None:
-        raise EnvironmentLoadError(f"{ts.meta.get('source', kind)}: {problem}")
-    max_snap_m = spec.get("max_snap_m", MAX_SNAP_M)
-    resolver = NodeResolver(ts, _feature_readers().get(kind), cache, max_snap_m)
+        raise EnvironmentLoadError(f"{ts.meta.get('source', spec.kind)}: {problem}")
+    max_snap_m = MAX_SNAP_M if spec.max_snap_m is None else spec.max_snap_m
+    resolver = NodeResolver(ts, _feature_readers().get(spec.kind), cache, max_snap_m)
     # The loaded graph is never changed (a cache may hand the same one out again): the
     # labelled transition system is a new one sharing its arrays.
-    start = resolve_start(resolver, spec.get("start"), _PATH + ("start",))
-    ts = dataclasses.replace(ts, start=start)
-    labels = resolve_labels(resolver, spec.get("labels"), _PATH + ("labels",))
-    if spec.get("random_labels") is not None:
-        labels = random_labels(ts, spec["random_labels"], labels, _PATH + ("random_labels",))
+    ts = dataclasses.replace(ts, start=resolver.node(spec.start, _PATH + ("start",)))
+    labels = resolve_labels(resolver, spec.labels, _PATH + ("labels",))
+    if spec.random_labels is not None:
+        labels = random_labels(ts, spec.random_labels, labels, _PATH + ("random_labels",))
     ts = dataclasses.replace(ts, labels=labels)
     if ts.meta.get("crs") == "EPSG:4326":
         ts = dataclasses.replace(ts, snapping=snap_summary(resolver, ts, _PATH + ("labels",), _PATH + ("start",)))
     return ts
 
 
-def _loaders() -> dict[str, Callable[..., TransitionSystem]]:
-    def grid(options, base_dir, cache, path):
-        return _loader("grid", "load_grid")(options, path)
-
-    return {
-        "grid": grid,
-        "osm": _loader("osm", "load_osm"),
-        "graphml": _loader("graphml", "load_graphml"),
-        "dimacs": _loader("dimacs", "load_dimacs"),
-    }
+def _load_map(spec: MapSpec, cache: GraphCache, path: tuple) -> TransitionSystem:
+    """The unlabelled transition system of the map (a grid needs no cache)."""
+    if spec.kind == "grid":
+        return _loader("grid", "load_grid")(spec, path)
+    return _loader(spec.kind, f"load_{spec.kind}")(spec, cache, path)
 
 
 def _feature_readers() -> dict[str, FeatureReader]:

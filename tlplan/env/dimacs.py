@@ -24,10 +24,10 @@ from pathlib import Path
 import numpy as np
 
 from tlplan.env.cache import GraphCache
-from tlplan.env.spec import resolve_file
 from tlplan.env.ts import TransitionSystem, csr_from_arcs
 from tlplan.errors import EnvironmentLoadError
 from tlplan.inputs import check_regular
+from tlplan.specs import DimacsSpec
 
 _PROBLEM_GR = re.compile(rb"^p\s+sp\s+(\d+)\s+(\d+)\s*$", re.M)
 _PROBLEM_CO = re.compile(rb"^p\s+aux\s+sp\s+co\s+(\d+)\s*$", re.M)
@@ -264,15 +264,13 @@ def _line_of_row(file: Path, tag: bytes, k: int) -> int:
     return 1
 
 
-def load_dimacs(
-    spec: dict, base_dir: Path, cache: GraphCache, path: tuple = ("environment", "dimacs")
-) -> TransitionSystem:
-    """Load a ``dimacs: {graph: X.gr, coordinates: X.co}`` mapping (through the cache)."""
-    graph = resolve_file(spec.get("graph"), base_dir, path + ("graph",))
-    coordinates = spec.get("coordinates")
+def load_dimacs(spec: DimacsSpec, cache: GraphCache, path: tuple = ("environment", "dimacs")) -> TransitionSystem:
+    """Load a ``dimacs: {graph: X.gr, coordinates: X.co}`` spec (through the cache)."""
+    graph, coordinates = spec.graph, spec.coordinates
+    check_regular(graph, "file", EnvironmentLoadError)
     files = [graph]
     if coordinates is not None:
-        coordinates = resolve_file(coordinates, base_dir, path + ("coordinates",))
+        check_regular(coordinates, "file", EnvironmentLoadError)
         files.append(coordinates)
     paths = {"source": str(graph)} | ({"coordinates": str(coordinates)} if coordinates else {})
     return cache.transition_system(cache.key("dimacs", files), lambda: read_dimacs(graph, coordinates), **paths)

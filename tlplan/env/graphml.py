@@ -10,11 +10,11 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from tlplan.env.cache import GraphCache
-from tlplan.env.spec import resolve_file
 from tlplan.env.tags import TagQuery, matches
 from tlplan.env.ts import TransitionSystem, csr_from_arcs, select_arcs
-from tlplan.errors import EnvironmentLoadError, ProblemError
+from tlplan.errors import EnvironmentLoadError
 from tlplan.inputs import check_regular
+from tlplan.specs import GraphmlSpec
 
 if TYPE_CHECKING:  # networkx is imported where used: it costs CLI start-up otherwise
     import networkx as nx
@@ -22,16 +22,11 @@ if TYPE_CHECKING:  # networkx is imported where used: it costs CLI start-up othe
 _LATLON_CRS = {"epsg:4326", "wgs84", "wgs 84", "+proj=longlat +datum=wgs84 +no_defs"}
 
 
-def load_graphml(
-    spec: dict, base_dir: Path, cache: GraphCache, path: tuple = ("environment", "graphml")
-) -> TransitionSystem:
-    """Load a ``graphml: {file: X.graphml, weight: length}`` mapping (through the cache)."""
-    file = resolve_file(spec.get("file"), base_dir, path + ("file",))
-    weight = spec.get("weight", "length")
-    if not isinstance(weight, str) or not weight:
-        raise ProblemError(f"weight must name an edge attribute, got {weight!r}", path=path + ("weight",))
-    key = cache.key("graphml", [file], weight=weight)
-    return cache.transition_system(key, lambda: read_graphml(file, weight), source=str(file))
+def load_graphml(spec: GraphmlSpec, cache: GraphCache, path: tuple = ("environment", "graphml")) -> TransitionSystem:
+    """Load a ``graphml: {file: X.graphml, weight: length}`` spec (through the cache)."""
+    check_regular(spec.file, "file", EnvironmentLoadError)
+    key = cache.key("graphml", [spec.file], weight=spec.weight)
+    return cache.transition_system(key, lambda: read_graphml(spec.file, spec.weight), source=str(spec.file))
 
 
 def read_graphml(file: Path, weight: str = "length") -> TransitionSystem:

@@ -8,28 +8,25 @@ its moves, enumerated in the order of ``_OFFSETS``, are already ascending.
 from __future__ import annotations
 
 import math
-from typing import Any
 
 import numpy as np
 
-from tlplan.env.spec import require_int, require_list, require_pair
 from tlplan.env.ts import TransitionSystem
 from tlplan.errors import ProblemError
+from tlplan.specs import Cell, GridSpec
 
 # Row-major order of the neighbours, so heads come out sorted per node.
 _OFFSETS_8 = ((-1, -1), (-1, 0), (-1, 1), (0, -1), (0, 1), (1, -1), (1, 0), (1, 1))
 _OFFSETS_4 = ((-1, 0), (0, -1), (0, 1), (1, 0))
 
 
-def load_grid(spec: dict, path: tuple = ("environment", "grid")) -> TransitionSystem:
-    """Build the transition system of a ``grid:`` mapping.
+def load_grid(spec: GridSpec, path: tuple = ("environment", "grid")) -> TransitionSystem:
+    """Build the transition system of a ``grid:`` spec.
 
     Parameters
     ----------
-    spec : dict
-        ``size: [rows, cols]``, optional ``connectivity: 4 | 8`` (default 4),
-        ``obstacles: [[row, col], ...]`` and
-        ``obstacle_rects: [[r0, c0, r1, c1], ...]`` (inclusive corners).
+    spec : GridSpec
+        Size, connectivity, obstacle cells and rectangles (inclusive corners).
     path : tuple
         Key path of ``spec`` in the problem, for error messages.
 
@@ -40,18 +37,22 @@ def load_grid(spec: dict, path: tuple = ("environment", "grid")) -> TransitionSy
         ``[row, col]``; 8-connected diagonal moves have length sqrt(2) and may
         cut corners.  ``meta`` holds ``shape`` and ``obstacles`` (a list of
         ``[row, col]``).
+
+    Raises
+    ------
+    ProblemError
+        An obstacle outside the grid (the problem layer checks this too; a spec
+        changed afterwards, e.g. a smaller grid of a study, is checked here).
     """
-    shape = _size(spec.get("size"), path + ("size",))
-    connectivity = spec.get("connectivity", 4)
-    if connectivity not in (4, 8) or isinstance(connectivity, bool):
-        raise ProblemError(f"connectivity must be 4 or 8, got {connectivity!r}", path=path + ("connectivity",))
+    shape = spec.size
     blocked = np.zeros(shape, dtype=bool)
-    for i, cell in enumerate(require_list(spec.get("obstacles"), path + ("obstacles",))):
+    for i, cell in enumerate(spec.obstacles):
         blocked[check_cell(cell, shape, path + ("obstacles", i))] = True
-    for i, rect in enumerate(require_list(spec.get("obstacle_rects"), path + ("obstacle_rects",))):
-        r0, c0, r1, c1 = _rect(rect, shape, path + ("obstacle_rects", i))
+    for i, (r0, c0, r1, c1) in enumerate(spec.obstacle_rects):
+        for corner in ((r0, c0), (r1, c1)):
+            check_cell(corner, shape, path + ("obstacle_rects", i))
         blocked[r0 : r1 + 1, c0 : c1 + 1] = True
-    return grid_ts(blocked, connectivity)
+    return grid_ts(blocked, spec.connectivity)
 
 
 def grid_ts(blocked: np.ndarray, connectivity: int = 4) -> TransitionSystem:
@@ -81,25 +82,9 @@ def grid_ts(blocked: np.ndarray, connectivity: int = 4) -> TransitionSystem:
     )
 
 
-def check_cell(value: Any, shape: tuple[int, int], path: tuple) -> tuple[int, int]:
-    """A ``[row, col]`` inside a grid of ``shape``, as a tuple."""
-    row, col = require_pair(value, path)
+def check_cell(cell: Cell, shape: tuple[int, int], path: tuple) -> Cell:
+    """``cell`` if it lies inside a grid of ``shape``."""
+    row, col = cell
     if not (0 <= row < shape[0] and 0 <= col < shape[1]):
         raise ProblemError(f"cell [{row}, {col}] is outside the {shape[0]}x{shape[1]} grid", path=path)
     return row, col
-
-
-def _size(value: Any, path: tuple) -> tuple[int, int]:
-    if not isinstance(value, (list, tuple)) or len(value) != 2:
-        raise ProblemError(f"size must be [rows, cols], got {value!r}", path=path)
-    return require_int(value[0], path, minimum=1), require_int(value[1], path, minimum=1)
-
-
-def _rect(value: Any, shape: tuple[int, int], path: tuple) -> tuple[int, int, int, int]:
-    if not isinstance(value, (list, tuple)) or len(value) != 4:
-        raise ProblemError(f"a rectangle is [r0, c0, r1, c1], got {value!r}", path=path)
-    r0, c0 = check_cell(value[:2], shape, path)
-    r1, c1 = check_cell(value[2:], shape, path)
-    if r1 < r0 or c1 < c0:
-        raise ProblemError(f"rectangle {list(value)} has r1 < r0 or c1 < c0", path=path)
-    return r0, c0, r1, c1

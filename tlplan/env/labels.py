@@ -1,15 +1,18 @@
 """Labels and the start node: from the ``labels:``, ``random_labels:`` and ``start:`` keys.
 
-A node reference is a cell ``[row, col]`` on grids, a node id on graphs, or
-``{point: [lat, lon]}`` (the nearest node) on maps; a label entry may also be
-a tag query ``{tags: {amenity: fuel}}``: the features of the map's source file
-that match, each snapped to its nearest node.
+A node reference (:data:`tlplan.specs.NodeRef`) is a cell ``(row, col)`` on
+grids, a node id on graphs, or a :class:`~tlplan.specs.PointRef` (the nearest
+node) on maps; a label entry may also be a :class:`~tlplan.specs.TagRef`: the
+features of the map's source file that match its query, each snapped to its
+nearest node.  The problem layer has checked the shapes; what is checked here
+needs the map (cells inside the grid and free, ids in the graph, points in
+degrees on a lat/lon map, enough free nodes for random labels).
 """
 
 from __future__ import annotations
 
 import warnings
-from collections.abc import Callable
+from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 from typing import Any, cast
 
@@ -18,10 +21,9 @@ import numpy as np
 from tlplan.env.cache import GraphCache
 from tlplan.env.graphs import great_circle
 from tlplan.env.grid import check_cell
-from tlplan.env.spec import require_int, require_mapping, require_pair
-from tlplan.env.tags import TagQuery, check_query
 from tlplan.env.ts import TransitionSystem
 from tlplan.errors import ProblemError
+from tlplan.specs import Cell, LabelRef, NodeId, NodeRef, PointRef, RandomLabelsSpec, TagQuery, TagRef
 
 #: ``reader(source_file, queries) -> one (k, 2) array of feature positions per query``.
 FeatureReader = Callable[[str, list[TagQuery]], list[np.ndarray]]
@@ -67,15 +69,13 @@ class NodeResolver:
         self.snap_distances: dict[tuple, np.ndarray] = {}
         self._tree: Any = None  # a scipy cKDTree, built (and scipy.spatial imported) on first use
 
-    def node(self, value: Any, path: tuple) -> int:
-        """The index of one node reference (a cell, an id or ``{point: ...}``)."""
-        if isinstance(value, dict):
-            if set(value) != {"point"}:
-                raise ProblemError(f"expected a node or {{point: [lat, lon]}}, got {value!r}", path=path)
-            return int(self.snap(np.array([self._point(value["point"], path + ("point",))]), path)[0])
+    def node(self, value: NodeRef, path: tuple) -> int:
+        """The index of one node reference (a cell, an id or a :class:`PointRef`)."""
+        if isinstance(value, PointRef):
+            return int(self.snap(np.array([self._point(value.point, path + ("point",))]), path)[0])
         if self.ts.kind == "grid":
-            return self._cell(value, path)
-        return self._node_id(value, path)
+            return self._cell(cast(Cell, value), path)
+        return self._node_id(cast(NodeId, value), path)
 
     def tagged(self, queries: list[TagQuery], path: tuple, query_paths: list[tuple] | None = None) -> list[np.ndarray]:
         """For each tag query, the nodes nearest to its matching features (snap distances
@@ -126,27 +126,19 @@ class NodeResolver:
         lat, lon = np.radians(pos[:, 0]), np.radians(pos[:, 1])
         return np.column_stack([np.cos(lat) * np.cos(lon), np.cos(lat) * np.sin(lon), np.sin(lat)])
 
-    def _point(self, value: Any, path: tuple) -> list[float]:
-        ok = isinstance(value, (list, tuple)) and len(value) == 2
-        ok = ok and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in value)
-        if not ok:
-            raise ProblemError(f"expected a point [lat, lon], got {value!r}", path=path)
+    def _point(self, value: tuple[float, float], path: tuple) -> list[float]:
         if self.ts.meta.get("crs") == "EPSG:4326" and not (-90 <= value[0] <= 90 and -180 <= value[1] <= 180):
             raise ProblemError(f"point {list(value)} is not a [lat, lon] in degrees", path=path)
         return [float(value[0]), float(value[1])]
 
-    def _cell(self, value: Any, path: tuple) -> int:
+    def _cell(self, value: Cell, path: tuple) -> int:
         cell = check_cell(value, tuple(self.ts.meta["shape"]), path)
         try:
             return self.ts.index_of(cell)
         except KeyError:
             raise ProblemError(f"cell [{cell[0]}, {cell[1]}] is an obstacle", path=path) from None
 
-    def _node_id(self, value: Any, path: tuple) -> int:
-        if isinstance(value, np.integer):  # a key taken from ts.keys (an array on maps)
-            value = int(value)
-        if isinstance(value, bool) or not isinstance(value, (int, str)):
-            raise ProblemError(f"expected a node id, got {value!r}", path=path)
+    def _node_id(self, value: NodeId, path: tuple) -> int:
         # YAML may hand over 123 for a graph whose ids are strings, or "123" for int ids.
         candidates: list[int | str] = [value, str(value)] if isinstance(value, int) else [value]
         if isinstance(value, str) and value.lstrip("-").isdigit():
@@ -221,29 +213,20 @@ def snap_summary(resolver: NodeResolver, ts: TransitionSystem, labels_path: tupl
     return summary
 
 
-def resolve_start(resolver: NodeResolver, value: Any, path: tuple) -> int:
-    """The start node index; ``start:`` is required."""
-    if value is None:
-        raise ProblemError("a start node is required (start: ...)", path=path[:-1])
-    return resolver.node(value, path)
-
-
-def resolve_labels(resolver: NodeResolver, spec: Any, path: tuple) -> dict[str, np.ndarray]:
-    """The ``labels:`` mapping as proposition -> sorted node indices.
+def resolve_labels(
+    resolver: NodeResolver, labels: Mapping[str, Sequence[LabelRef]], path: tuple
+) -> dict[str, np.ndarray]:
+    """The labels as proposition -> sorted node indices.
 
     All tag queries are resolved together, so a map file is read at most once.
     """
-    spec = require_mapping(spec, path)
-    parts: dict[str, list[np.ndarray]] = {prop: [] for prop in spec}
+    parts: dict[str, list[np.ndarray]] = {prop: [] for prop in labels}
     queries: list[tuple[str, tuple, TagQuery]] = []
-    for prop, entries in spec.items():
-        entries = entries if isinstance(entries, list) else [entries]
+    for prop, entries in labels.items():
         for i, entry in enumerate(entries):
             where = path + (prop, i)
-            if isinstance(entry, dict) and "tags" in entry:
-                if set(entry) != {"tags"}:
-                    raise ProblemError(f"a tag entry has only the key 'tags', got {sorted(entry)}", path=where)
-                queries.append((prop, where, check_query(entry["tags"], where + ("tags",))))
+            if isinstance(entry, TagRef):
+                queries.append((prop, where, entry.tags))
             else:
                 parts[prop].append(np.array([resolver.node(entry, where)], dtype=np.int64))
     if queries:
@@ -257,27 +240,25 @@ def resolve_labels(resolver: NodeResolver, spec: Any, path: tuple) -> dict[str, 
     return {prop: _sorted_nodes(chunks) for prop, chunks in parts.items()}
 
 
-def random_labels(ts: TransitionSystem, spec: Any, labels: dict[str, np.ndarray], path: tuple) -> dict[str, np.ndarray]:
+def random_labels(
+    ts: TransitionSystem, spec: RandomLabelsSpec, labels: dict[str, np.ndarray], path: tuple
+) -> dict[str, np.ndarray]:
     """Add the labels of ``random_labels: {seed, counts, exclude_start}``.
 
     Each proposition (in sorted order) gets a count (an int, or drawn
-    uniformly from an inclusive ``[min, max]``) of distinct nodes drawn
+    uniformly from an inclusive ``(min, max)``) of distinct nodes drawn
     uniformly from the free nodes: those carrying no label yet and, unless
-    ``exclude_start: false``, not the start.  Deterministic from ``seed``.
+    ``exclude_start`` is False, not the start.  Deterministic from ``seed``.
     """
-    spec = require_mapping(spec, path)
-    seed = require_int(spec.get("seed", 0), path + ("seed",), minimum=0)
-    counts = require_mapping(spec.get("counts"), path + ("counts",))
-    exclude_start = spec.get("exclude_start", True)
-    rng = np.random.default_rng(seed)
+    rng = np.random.default_rng(spec.seed)
     taken = np.zeros(ts.n_nodes, dtype=bool)
     for nodes in labels.values():
         taken[nodes] = True
-    if exclude_start is not False:
+    if spec.exclude_start:
         taken[ts.start] = True
     result = dict(labels)
-    for prop in sorted(counts):
-        count = _draw_count(rng, counts[prop], path + ("counts", prop))
+    for prop in sorted(spec.counts):
+        count = _draw_count(rng, spec.counts[prop])
         free = np.flatnonzero(~taken)
         if count > len(free):
             raise ProblemError(
@@ -289,13 +270,11 @@ def random_labels(ts: TransitionSystem, spec: Any, labels: dict[str, np.ndarray]
     return result
 
 
-def _draw_count(rng: np.random.Generator, value: Any, path: tuple) -> int:
-    if isinstance(value, list):
-        low, high = require_pair(value, path, what="range [min, max]")
-        if not 0 <= low <= high:
-            raise ProblemError(f"a count range [min, max] needs 0 <= min <= max, got {value}", path=path)
+def _draw_count(rng: np.random.Generator, count: int | tuple[int, int]) -> int:
+    if isinstance(count, tuple):
+        low, high = count
         return int(rng.integers(low, high + 1))
-    return require_int(value, path, minimum=0)
+    return count
 
 
 def _sorted_nodes(chunks: list[np.ndarray]) -> np.ndarray:

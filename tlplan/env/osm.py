@@ -25,7 +25,7 @@ from __future__ import annotations
 import contextlib
 import importlib.metadata
 import re
-from collections.abc import Iterator
+from collections.abc import Iterator, Mapping
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -34,12 +34,12 @@ import osmium
 
 from tlplan.env.cache import GraphCache
 from tlplan.env.graphs import great_circle, largest_strong_component, strong_part
-from tlplan.env.spec import resolve_file
 from tlplan.env.speeds import chain_travel_times
 from tlplan.env.tags import TagQuery, Tags, matches, query_keys
 from tlplan.env.ts import TransitionSystem, csr_from_arcs, select_arcs
 from tlplan.errors import EnvironmentLoadError, ProblemError
-from tlplan.settings import ARC_WEIGHTS, NETWORK_TYPES
+from tlplan.inputs import check_regular
+from tlplan.specs import OsmSpec
 
 if TYPE_CHECKING:
     from osmium.osm.types import OSMEntity
@@ -52,23 +52,14 @@ _REVERSED = {"-1", "reverse", "T"}
 _CONDITION = re.compile(r'\["([^"]+)"(?:(=|!=|~|!~)"([^"]*)")?\]')
 
 
-def load_osm(spec: dict, base_dir: Path, cache: GraphCache, path: tuple = ("environment", "osm")) -> TransitionSystem:
-    """Load an ``osm: {file: ... | place: ..., network_type: drive}`` mapping (through the cache)."""
-    network_type = spec.get("network_type", "drive")
-    if network_type not in NETWORK_TYPES:
-        raise ProblemError(
-            f"network_type must be one of {', '.join(NETWORK_TYPES)}, got {network_type!r}",
-            path=path + ("network_type",),
-        )
-    weight = spec.get("weight", "length")
-    if weight not in ARC_WEIGHTS:
-        raise ProblemError(f"weight must be one of {', '.join(ARC_WEIGHTS)}, got {weight!r}", path=path + ("weight",))
-    speeds, fallback_speed = _speeds(spec, path)
-    if ("file" in spec) == ("place" in spec):
-        raise ProblemError("give exactly one of file: (a local extract) or place: (downloaded)", path=path)
-    if "place" in spec:
-        return download_place(spec["place"], network_type, cache, path + ("place",), weight, speeds, fallback_speed)
-    file = resolve_file(spec["file"], base_dir, path + ("file",))
+def load_osm(spec: OsmSpec, cache: GraphCache, path: tuple = ("environment", "osm")) -> TransitionSystem:
+    """Load an ``osm:`` spec: a local extract or a place downloaded (through the cache)."""
+    network_type, weight, speeds, fallback_speed = spec.network_type, spec.weight, spec.speeds, spec.fallback_speed
+    if spec.file is None:
+        assert spec.place is not None  # the problem layer gives exactly one of file and place
+        return download_place(spec.place, network_type, cache, path + ("place",), weight, speeds, fallback_speed)
+    file = spec.file
+    check_regular(file, "file", EnvironmentLoadError)
     options = {"network_type": network_type, "weight": weight, "speeds": speeds, "fallback_speed": fallback_speed}
     key = cache.key("osm", [file], osmnx=importlib.metadata.version("osmnx"), **options)
     return cache.transition_system(
@@ -76,29 +67,11 @@ def load_osm(spec: dict, base_dir: Path, cache: GraphCache, path: tuple = ("envi
     )
 
 
-def _speeds(spec: dict, path: tuple) -> tuple[dict[str, float] | None, float | None]:
-    """The ``speeds:`` and ``fallback_speed:`` options (km/h), checked."""
-    speeds = spec.get("speeds") or {}
-    if not isinstance(speeds, dict):
-        raise ProblemError(f"speeds must map highway types to km/h, got {speeds!r}", path=path + ("speeds",))
-    for highway, value in speeds.items():
-        _check_speed(value, path + ("speeds", highway))
-    fallback = spec.get("fallback_speed")
-    if fallback is not None:
-        _check_speed(fallback, path + ("fallback_speed",))
-    return {str(k): float(v) for k, v in speeds.items()} or None, None if fallback is None else float(fallback)
-
-
-def _check_speed(value: object, path: tuple) -> None:
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not 0 < value < float("inf"):
-        raise ProblemError(f"expected a speed in km/h > 0, got {value!r}", path=path)
-
-
 def read_osm(
     file: Path,
     network_type: str = "drive",
     weight: str = "length",
-    speeds: dict[str, float] | None = None,
+    speeds: Mapping[str, float] | None = None,
     fallback_speed: float | None = None,
 ) -> TransitionSystem:
     """Build the street network of an OSM extract.
@@ -108,7 +81,7 @@ def read_osm(
     file : Path
         ``.osm``, ``.osm.bz2`` or ``.osm.pbf``.
     network_type : str
-        One of :data:`NETWORK_TYPES`, filtered as osmnx filters it.
+        One of :data:`tlplan.settings.NETWORK_TYPES`, filtered as osmnx filters it.
     weight : str
         ``"length"`` (metres) or ``"travel_time"`` (seconds at free-flow speed,
         :mod:`tlplan.env.speeds`): what the arc weights are.
@@ -399,12 +372,12 @@ def _lon_lat(nodes) -> list[tuple[float, float]]:
 
 
 def download_place(
-    place: object,
+    place: str,
     network_type: str,
     cache: GraphCache,
     path: tuple,
     weight: str = "length",
-    speeds: dict[str, float] | None = None,
+    speeds: Mapping[str, float] | None = None,
     fallback_speed: float | None = None,
 ) -> TransitionSystem:
     """The street network of a named place, downloaded by osmnx (with osmnx's HTTP cache).
@@ -416,7 +389,7 @@ def download_place(
     loads offline later.  Without a network the request fails within
     :data:`REQUEST_TIMEOUT` seconds with an :class:`EnvironmentLoadError`.
     """
-    if not isinstance(place, str) or not place.strip():
+    if not place.strip():
         raise ProblemError(f"place must be a place name like 'Vaduz, Liechtenstein', got {place!r}", path=path)
     import osmnx
     import requests
@@ -440,7 +413,9 @@ def download_place(
                 f"OpenStreetMap has no usable '{network_type}' network for {place!r}: {exc}"
             ) from exc
         try:
-            osmnx.add_edge_travel_times(osmnx.add_edge_speeds(graph, hwy_speeds=speeds, fallback=fallback_speed))
+            osmnx.add_edge_travel_times(
+                osmnx.add_edge_speeds(graph, hwy_speeds=dict(speeds) if speeds else None, fallback=fallback_speed)
+            )
         except (ValueError, KeyError) as exc:  # no maxspeed (or no highway) anywhere and no speeds given
             if weight == "travel_time":
                 raise EnvironmentLoadError(f"place:{place}: {exc} (give speeds: or fallback_speed:)") from exc

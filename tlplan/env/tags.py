@@ -7,26 +7,11 @@ matches a feature that satisfies *any* of them, as osmnx's does.
 
 from __future__ import annotations
 
-from typing import Any, Protocol
+from typing import Protocol
 
-from tlplan.errors import ProblemError
+from tlplan.specs import TagQuery
 
-TagQuery = dict[str, Any]
-
-
-def check_query(query: Any, path: tuple) -> TagQuery:
-    """``query`` if it is a well-formed, non-empty tag query."""
-    if not isinstance(query, dict) or not query:
-        raise ProblemError(f"tags must be a non-empty mapping like {{amenity: fuel}}, got {query!r}", path=path)
-    for key, value in query.items():
-        ok = (
-            value is True
-            or isinstance(value, str)
-            or (isinstance(value, list) and value and all(isinstance(v, str) for v in value))
-        )
-        if not ok:
-            raise ProblemError(f"tag {key}: expected a string, a list of strings or true, got {value!r}", path=path)
-    return query
+__all__ = ["TagQuery", "Tags", "matches", "query_keys"]
 
 
 class Tags(Protocol):
