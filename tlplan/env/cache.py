@@ -37,7 +37,8 @@ from tlplan.errors import CacheWarning
 #: Bump when the converted form changes (loader semantics or array layout).
 #: 2: street geometry, arc lengths and travel times.
 #: 3: one memory-mapped ``.npy`` per array, integer keys as an array, the reversed CSR stored.
-FORMAT_VERSION = 3
+#: 4: the arcs' least length per straight-line distance (A*-aimed heuristic precomputation).
+FORMAT_VERSION = 4
 #: The file of an entry that holds its non-array facts.
 _META = "meta.json"
 
@@ -179,6 +180,7 @@ def ts_to_arrays(ts: TransitionSystem) -> dict[str, np.ndarray]:
         "reverse_weights": rev_weights,
         "kind": np.asarray(ts.kind),
         "meta": np.asarray(json.dumps(meta)),
+        "length_per_distance": np.asarray(ts.length_per_distance()),
         **arc_fields(ts),
     }
 
@@ -209,6 +211,7 @@ def ts_from_arrays(arrays: dict[str, np.ndarray]) -> TransitionSystem | None:
             **streets,
         )
         ts.meta["_reverse"] = reverse
+        ts.meta["_length_per_distance"] = float(arrays["length_per_distance"])
         return ts
     except (KeyError, ValueError, IndexError, TypeError):
         return None

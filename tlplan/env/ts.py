@@ -131,6 +131,22 @@ class TransitionSystem:
             self.meta["_reverse"] = reverse
         return reverse
 
+    def length_per_distance(self) -> float:
+        """``alpha``: every arc is at least ``alpha`` times as long as the straight line between
+        its ends (in ``pos`` coordinates), so every path is too, and ``alpha * |pos[x] - pos[y]|``
+        is a lower bound on the travel from ``x`` to ``y``.
+
+        The least ratio over the arcs whose ends differ, less ``1e-9`` of it for rounding
+        (0 when no arc has distinct ends).  Computed once, in chunks (O(arcs)), and stored
+        by the cache.
+        """
+        alpha = self.meta.get("_length_per_distance")
+        if alpha is None:
+            alpha = self.meta["_length_per_distance"] = _length_per_distance(
+                self.indptr, self.indices, self.weights, self.pos
+            )
+        return float(alpha)
+
     def neighbours(self, i: int) -> tuple[np.ndarray, np.ndarray]:
         """Arc heads and lengths leaving node ``i`` (without the implicit self-loop)."""
         lo, hi = self.indptr[i], self.indptr[i + 1]
@@ -201,6 +217,30 @@ class TransitionSystem:
         return letter_of_node, [letter_sets[c] for c in order]
 
 
+#: Arcs per chunk of :func:`_length_per_distance` (bounds its temporary arrays to some 50 MB).
+_RATIO_CHUNK = 1 << 20
+
+
+def _length_per_distance(indptr: np.ndarray, indices: np.ndarray, weights: np.ndarray, pos: np.ndarray) -> float:
+    pos = np.asarray(pos, dtype=np.float64)
+    least = np.inf
+    n = len(indptr) - 1
+    tail = 0
+    while tail < n:
+        # whole nodes' arcs, about _RATIO_CHUNK at a time
+        end = max(tail + 1, int(np.searchsorted(indptr, indptr[tail] + _RATIO_CHUNK, side="right")) - 1)
+        end = min(end, n)
+        lo, hi = int(indptr[tail]), int(indptr[end])
+        tails = np.repeat(np.arange(tail, end), np.diff(indptr[tail : end + 1]))
+        heads = np.asarray(indices[lo:hi])
+        straight = np.hypot(pos[tails, 0] - pos[heads, 0], pos[tails, 1] - pos[heads, 1])
+        apart = straight > 0
+        if apart.any():
+            least = min(least, float((np.asarray(weights[lo:hi])[apart] / straight[apart]).min()))
+        tail = end
+    return 0.0 if least == np.inf else least * (1 - 1e-9)
+
+
 def structure_problem(ts: TransitionSystem) -> str | None:
     """The first thing wrong with the arrays of ``ts``, or None when they form a graph.
 
@@ -211,6 +251,8 @@ def structure_problem(ts: TransitionSystem) -> str | None:
     from the cache (a damaged entry is rebuilt) and on every loaded environment,
     so that compiled code never indexes out of bounds.
     """
+    if ts.meta.get("_structure_checked"):  # the cache checks what it reads, and the loader again
+        return None
     indptr = np.asarray(ts.indptr)
     if indptr.ndim != 1 or len(indptr) < 1 or indptr.dtype.kind not in "iu":
         return "the offset array (indptr) is not a list of integers"
@@ -227,10 +269,11 @@ def structure_problem(ts: TransitionSystem) -> str | None:
     pos = np.asarray(ts.pos)
     if pos.shape != (n, 2) or pos.dtype.kind not in "iuf":
         return "there is not one [y, x] position per node"
-    if not np.all(np.isfinite(pos)):
+    if len(pos) and not (-np.inf < pos.min() and pos.max() < np.inf):  # NaN fails too
         return f"node {int(np.flatnonzero(~np.isfinite(pos).all(axis=1))[0])} has a position that is not finite"
     if len(ts.keys) != n:
         return "there is not one key per node"
+    ts.meta["_structure_checked"] = True  # a memo: the arrays are never changed after loading
     return None
 
 
@@ -239,13 +282,13 @@ def _csr_problem(indptr: np.ndarray, indices: np.ndarray, weights: np.ndarray, n
         return f"the {what}offset array (indptr) is not n + 1 integers"
     if indices.ndim != 1 or (len(indices) and indices.dtype.kind not in "iu"):
         return f"the {what}arc heads (indices) are not a list of integers"
-    if indptr[0] != 0 or indptr[-1] != len(indices) or np.any(np.diff(indptr) < 0):
+    if indptr[0] != 0 or indptr[-1] != len(indices) or not np.all(indptr[1:] >= indptr[:-1]):
         return f"the {what}offset array (indptr) is not monotone from 0 to the number of arcs"
     if len(indices) and (indices.min() < 0 or indices.max() >= n):
         return f"a {what}arc head is not a node index in 0..{n - 1}"
     if weights.shape != indices.shape or (len(weights) and weights.dtype.kind not in "iuf"):
         return f"there is not one numeric length per {what}arc"
-    if len(weights) and not (np.all(np.isfinite(weights)) and weights.min() >= 0):
+    if len(weights) and not (weights.min() >= 0 and weights.max() < np.inf):  # NaN fails both
         return f"a {what}arc length is negative or not finite"
     return None
 

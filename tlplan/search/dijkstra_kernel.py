@@ -1,4 +1,4 @@
-"""The compiled multi-source Dijkstra behind :mod:`tlplan.search.distances` (numba).
+"""The compiled multi-source Dijkstra (or A*) behind :mod:`tlplan.search.distances` (numba).
 
 It runs without the GIL, so :func:`tlplan.search.distances.distances_to_sets`
 spreads the targets over the machine's cores; scipy's Dijkstra holds the GIL.
@@ -17,13 +17,15 @@ from tlplan.search.jitcache import compiled_now, njit
 
 
 @njit(cache=True, nogil=True)
-def advance(indptr, indices, weights, dist, key, node, size, radius, stop_indptr, stop_nodes):
-    """Resume a paused Dijkstra (heap ``key``/``node`` of ``size`` entries, distances ``dist``).
+def advance(indptr, indices, weights, dist, key, node, size, radius, stop_indptr, stop_nodes, pos, aim, alpha):
+    """Resume a paused search (heap ``key``/``node`` of ``size`` entries, distances ``dist``).
 
-    Settles nodes in order of distance while the nearest unsettled one is within
-    ``radius``; when ``stop_indptr`` has groups, it stops as soon as each group
-    ``stop_nodes[stop_indptr[k]:stop_indptr[k + 1]]`` has a settled node.  A binary
-    heap with lazy deletion (stale entries are skipped when popped).  Returns
+    Settles nodes in order of ``key = dist + potential`` while the least key is
+    within ``radius``; when ``stop_indptr`` has groups, it stops as soon as each
+    group ``stop_nodes[stop_indptr[k]:stop_indptr[k + 1]]`` has a settled node.
+    The potential (:func:`potential`) is 0 without ``aim`` points: Dijkstra; with
+    them, A* towards the nearest of them.  A binary heap with lazy deletion (an
+    entry is stale when its key is no longer its node's).  Returns
     ``(size, key, node)``: the heap doubles when full.
     """
     pops, every = 0, max(64, len(stop_nodes))  # checks cost O(1) a pop, overshoot is a few settled nodes
@@ -31,9 +33,10 @@ def advance(indptr, indices, weights, dist, key, node, size, radius, stop_indptr
         if len(stop_indptr) > 1 and pops % every == 0 and _groups_reached(dist, key[0], stop_indptr, stop_nodes):
             break
         pops += 1
-        d, u = key[0], node[0]
+        f, u = key[0], node[0]
         size = pop_min(key, node, size)
-        if d > dist[u]:
+        d = dist[u]
+        if f > d + potential(pos, aim, alpha, u):
             continue
         for j in range(indptr[u], indptr[u + 1]):
             v, nd = indices[j], d + weights[j]
@@ -41,13 +44,35 @@ def advance(indptr, indices, weights, dist, key, node, size, radius, stop_indptr
                 dist[v] = nd
                 if size == len(key):
                     key, node = np.concatenate((key, np.empty_like(key))), np.concatenate((node, np.empty_like(node)))
-                size = push_min(key, node, size, nd, v)
+                size = push_min(key, node, size, nd + potential(pos, aim, alpha, v), v)
     return size, key, node
 
 
 @njit(cache=True, inline="always")
+def potential(pos, aim, alpha, x):
+    """``alpha`` times the straight-line distance from node ``x`` to the nearest ``aim`` point (0 without any).
+
+    Written as :func:`tlplan.search.heuristics.table.aim_potential` computes it, operation for
+    operation, so both give the same floats.
+    """
+    if len(aim) == 0:
+        return 0.0
+    best = np.inf
+    for a in range(len(aim)):
+        dx, dy = pos[x, 0] - aim[a, 0], pos[x, 1] - aim[a, 1]
+        e = dx * dx + dy * dy
+        if e < best:
+            best = e
+    return alpha * np.sqrt(best)
+
+
+@njit(cache=True, inline="always")
 def _groups_reached(dist, frontier, stop_indptr, stop_nodes):
-    """Whether every group has a node whose distance is final (at most the frontier)."""
+    """Whether every group has a node whose distance is final (at most the frontier).
+
+    Stop nodes are aim points (potential 0) or the search has no potential, so the
+    test is the same for A*.
+    """
     for k in range(len(stop_indptr) - 1):
         found = False
         for i in range(stop_indptr[k], stop_indptr[k + 1]):
@@ -67,5 +92,6 @@ def compile_dijkstra() -> bool:
     indptr, indices, weights = np.zeros(2, dtype=np.int64), np.zeros(0, dtype=np.int64), np.zeros(0)
     groups, nodes = np.zeros(2, dtype=np.int64), np.zeros(1, dtype=np.int64)
     heap = np.zeros(1), np.zeros(1, dtype=np.int64)
-    advance(indptr, indices.astype(np.int32), weights, np.zeros(1), *heap, 1, np.inf, groups, nodes)
+    pos, aim = np.zeros((1, 2)), np.zeros((0, 2))
+    advance(indptr, indices.astype(np.int32), weights, np.zeros(1), *heap, 1, np.inf, groups, nodes, pos, aim, 0.0)
     return compiled_now(advance)

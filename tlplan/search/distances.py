@@ -22,6 +22,7 @@ starts (:func:`tlplan.search.jitcache.compile_part`) and report the choice.
 from __future__ import annotations
 
 import heapq
+import mmap
 import os
 import sys
 from dataclasses import dataclass
@@ -109,12 +110,18 @@ def nearest_to_each(graph: Graph, source_sets: list, how: str | None = None) -> 
 
 
 class Reach:
-    """A compiled Dijkstra from a node set, run only as far as asked, and resumable.
+    """A compiled Dijkstra from a node set, run only as far as asked, and resumable; or an A*
+    aimed at a few points, when given them.
 
-    ``dist[x]`` is exact wherever ``dist[x] <= frontier``, and every node not yet
-    settled is at least ``frontier`` away, so ``min(dist, frontier)`` is a lower
-    bound on the distance everywhere and exact within the frontier.  Once the
-    search has run dry the frontier is ``inf`` and ``dist`` exact (``inf`` where
+    Without ``aim``, ``dist[x]`` is exact wherever ``dist[x] <= frontier``, and
+    every node not yet settled is at least ``frontier`` away, so
+    ``min(dist, frontier)`` is a lower bound on the distance everywhere and exact
+    within the frontier.  With ``aim`` points the keys are ``dist + p(x)``,
+    ``p(x) = alpha * |pos[x] - nearest aim point|`` (a lower bound on the travel
+    from there when ``alpha`` is :meth:`~tlplan.env.ts.TransitionSystem.length_per_distance`):
+    a node not yet settled is at least ``frontier - p(x)`` away, and the lower bound
+    is :func:`capped` (``docs/heuristics.md``, "Bounded precomputation").  Once
+    the search has run dry the frontier is ``inf`` and ``dist`` exact (``inf`` where
     unreachable).
 
     Parameters
@@ -124,31 +131,48 @@ class Reach:
         At distance 0.
     dist : ndarray of float64, shape (n,), optional
         Where the distances live (e.g. a row of a table); filled here.
+    aim : ndarray of float64, shape (k, 2), optional
+        Points (in ``pos`` coordinates) the search heads for; none: Dijkstra.
+    pos : ndarray of float64, shape (n, 2), optional
+        Node coordinates (needed with ``aim``).
+    alpha : float
+        Travel per unit of straight-line distance, at least, on every arc.
     """
 
-    def __init__(self, graph: Graph, sources, dist: np.ndarray | None = None):
+    def __init__(self, graph: Graph, sources, dist=None, aim=None, pos=None, alpha: float = 0.0):
         from tlplan.search import dijkstra_kernel  # loads (or compiles) it
 
         self._advance = dijkstra_kernel.advance
         self.indptr = np.asarray(graph.indptr, dtype=np.int64)
         self.indices = np.asarray(graph.indices, dtype=np.int32)  # the signature it is compiled for
         self.weights = np.asarray(graph.weights, dtype=np.float64)
+        aimed = aim is not None and len(aim) > 0 and alpha > 0
+        self.aim = np.ascontiguousarray(aim if aimed else np.zeros((0, 2)), dtype=np.float64)
+        self.pos = np.ascontiguousarray(pos if aimed else np.zeros((1, 2)), dtype=np.float64)
+        self.alpha = float(alpha) if aimed else 0.0
         self.dist = np.empty(graph.n_nodes) if dist is None else dist
         self.dist[:] = np.inf
         sources = np.unique(np.asarray(sources, dtype=np.int64))
         self.dist[sources] = 0.0
-        self.key = np.zeros(max(1024, 2 * len(sources)))  # equal keys: a heap as they stand
+        keys = aim_potential(self.pos, self.aim, self.alpha, sources)
+        order = np.argsort(keys, kind="stable")
+        self.key = np.zeros(max(1024, 2 * len(sources)))  # a sorted array is a heap
         self.node = np.zeros(len(self.key), dtype=np.int64)
-        self.node[: len(sources)] = sources
+        self.key[: len(sources)] = keys[order]
+        self.node[: len(sources)] = sources[order]
         self.size = len(sources)
 
     @property
     def frontier(self) -> float:
-        """Every node not yet settled is at least this far (``inf``: all are settled)."""
+        """The least key not yet settled (``inf``: all are settled)."""
         return float(self.key[0]) if self.size else np.inf
 
     def advance(self, radius: float = np.inf, stop: list | None = None) -> None:
-        """Settle every node within ``radius``; with ``stop`` (node sets), only until each set has a settled node."""
+        """Settle every key within ``radius``; with ``stop`` (node sets), only until each set has a settled node.
+
+        With ``aim``, every stop node must be an aim point (so that it is settled once its
+        distance is at most the frontier).
+        """
         groups = [np.asarray(g, dtype=np.int64) for g in stop or []]
         stop_indptr = np.cumsum([0] + [len(g) for g in groups], dtype=np.int64) if groups else np.zeros(0, np.int64)
         stop_nodes = np.concatenate(groups) if groups else np.zeros(0, dtype=np.int64)
@@ -163,31 +187,83 @@ class Reach:
             float(radius),
             stop_indptr,
             stop_nodes,
+            self.pos,
+            self.aim,
+            self.alpha,
         )
 
 
-def advance_all(reaches: list[Reach], radii, stop: list | None = None) -> None:
-    """``reaches[i].advance(radii[i], stop)`` for every ``i`` that has work left, one per core."""
-    work = [(r, radius) for r, radius in zip(reaches, radii) if r.size and (stop or radius >= r.frontier)]
+def aim_potential(pos: np.ndarray, aim: np.ndarray, alpha: float, nodes) -> np.ndarray:
+    """``alpha * |pos[x] - nearest aim point|`` for each of ``nodes`` (0 without aim points).
+
+    The compiled search's :func:`~tlplan.search.dijkstra_kernel.potential`, the same
+    operations in the same order, so both give the same floats.
+    """
+    nodes = np.asarray(nodes, dtype=np.int64)
+    if len(aim) == 0:
+        return np.zeros(len(nodes))
+    dx = pos[nodes, 0][:, None] - aim[None, :, 0]
+    dy = pos[nodes, 1][:, None] - aim[None, :, 1]
+    return alpha * np.sqrt((dx * dx + dy * dy).min(axis=1))
+
+
+def capped(dist: np.ndarray, frontier: float, nodes, aim: np.ndarray, pos: np.ndarray, alpha: float) -> np.ndarray:
+    """What a paused :class:`Reach` proves about the distance of each of ``nodes``: a lower bound, exact
+    where the node is settled.
+
+    ``min(dist, frontier)`` for a Dijkstra; ``min(dist, max(frontier - p(x), 0))``
+    for an A* with potential ``p`` (:func:`aim_potential`).
+    """
+    nodes = np.asarray(nodes, dtype=np.int64)
+    if len(aim) == 0 or frontier == np.inf:
+        return np.minimum(dist[nodes], frontier)
+    return np.minimum(dist[nodes], np.maximum(frontier - aim_potential(pos, aim, alpha, nodes), 0.0))
+
+
+def advance_all(reaches: list[Reach], radii, stops: list | None = None) -> None:
+    """``reaches[i].advance(radii[i], stops[i])`` for every ``i`` that has work left, one per core."""
+    stops = stops or [None] * len(reaches)
+    work = [
+        (r, radius, stop) for r, radius, stop in zip(reaches, radii, stops) if r.size and (stop or radius >= r.frontier)
+    ]
     if len(work) <= 1:
-        for reach, radius in work:
+        for reach, radius, stop in work:
             reach.advance(radius, stop)
         return
     from concurrent.futures import ThreadPoolExecutor
 
     with ThreadPoolExecutor(max_workers=max(1, min(len(work), os.cpu_count() or 1))) as pool:
-        list(pool.map(lambda item: item[0].advance(item[1], stop), work))
+        list(pool.map(lambda item: item[0].advance(item[1], item[2]), work))
 
 
-def reaches_to_sets(ts: TransitionSystem, node_sets: list) -> tuple[np.ndarray, list[Reach]]:
-    """Paused Dijkstras towards each of ``node_sets``, and the table ``D`` their distances live in.
+def reaches_to_sets(ts: TransitionSystem, node_sets: list, aims: list | None = None) -> tuple[np.ndarray, list[Reach]]:
+    """Paused searches towards each of ``node_sets``, and the table ``D`` their distances live in.
 
     Row ``i`` of ``D`` belongs to ``reaches[i]``, a search on the reversed TS
-    that has settled nothing but its sources yet.
+    that has settled nothing but its sources yet; with ``aims[i]`` (node indices,
+    possibly none) an A* heading for those nodes, at
+    :meth:`~tlplan.env.ts.TransitionSystem.length_per_distance`.
     """
-    D = np.empty((len(node_sets), ts.n_nodes))
+    D = unpaged_table(len(node_sets), ts.n_nodes)
     reverse = reversed_graph(ts)
-    return D, [Reach(reverse, nodes, D[i]) for i, nodes in enumerate(node_sets)]
+    aims = aims or [[]] * len(node_sets)
+    alpha = ts.length_per_distance() if any(len(a) for a in aims) else 0.0
+    pos = np.asarray(ts.pos, dtype=np.float64)
+    return D, [
+        Reach(reverse, nodes, D[i], aim=pos[np.asarray(aim, dtype=np.int64)], pos=pos, alpha=alpha)
+        for i, (nodes, aim) in enumerate(zip(node_sets, aims))
+    ]
+
+
+def unpaged_table(rows: int, columns: int) -> np.ndarray:
+    """``numpy.empty((rows, columns))`` in anonymous memory of its own, without transparent huge pages.
+
+    numpy asks Linux for huge pages on large arrays; where the kernel then compacts
+    memory on the first touch (``defrag=madvise``, common), filling a 24-million-node
+    row took 0.5 s instead of 0.06 s, more than the whole search of a local task.
+    """
+    size = rows * columns
+    return np.frombuffer(mmap.mmap(-1, max(8 * size, 1)), dtype=np.float64, count=size).reshape(rows, columns)
 
 
 def reversed_graph(ts: TransitionSystem) -> Graph:

@@ -21,6 +21,7 @@ import time
 import numpy as np
 
 from tlplan.search import jitcache
+from tlplan.search.dijkstra_kernel import potential
 from tlplan.search.heap import heap_pop, heap_push
 from tlplan.search.heuristics.table import HeuristicTable
 from tlplan.search.jitcache import compiled_now, njit
@@ -40,11 +41,15 @@ N_ENT, HEAP, COUNTER, EXPANDED, PUSHED, REOPENED, GOAL = range(7)
 @njit(cache=True, inline="always")
 def evaluate(heur, x, q):
     """:meth:`HeuristicTable.__call__` for compiled code (``heur`` = :meth:`HeuristicTable.arrays`)."""
-    c0, row_indptr, row_target, row_const, D, cap = heur
+    c0, row_indptr, row_target, row_const, D, cap, aim_indptr, aim_xy, pos, alpha = heur
     best = c0[q]
     for j in range(row_indptr[q], row_indptr[q + 1]):
         t = row_target[j]
-        v = min(D[t, x], cap[t]) + row_const[j]
+        lower = cap[t]
+        if aim_indptr[t + 1] > aim_indptr[t] and lower < np.inf:
+            aim = aim_xy[aim_indptr[t] : aim_indptr[t + 1]]
+            lower = max(lower - potential(pos, aim, alpha[0], x), 0.0)
+        v = min(D[t, x], lower) + row_const[j]
         if v < best:
             best = v
     return best
@@ -197,7 +202,7 @@ PROBLEM_DTYPES = (
     np.int32,
     np.bool_,  # accepting
 )
-HEURISTIC_DTYPES = (np.float64, np.int64, np.int64, np.float64, np.float64, np.float64)
+HEURISTIC_DTYPES = (np.float64, np.int64, np.int64, np.float64, np.float64, np.float64, np.int64) + (np.float64,) * 3
 
 
 def problem_arrays(task: ProductTask) -> tuple:
@@ -269,6 +274,10 @@ def compile_kernel() -> bool:
         np.zeros(0),
         np.zeros((0, 1)),
         np.zeros(0),
+        np.zeros(1, dtype=np.int64),
+        np.zeros((0, 2)),
+        np.zeros((1, 2)),
+        np.zeros(1),
     )
     store = kernel_init(prob, heur, sizes, 1.0, _new_store(1), np.int64(0))
     kernel_step(prob, heur, sizes, 1.0, store, np.int64(0), np.inf)

@@ -58,10 +58,14 @@ class Search:
         caps = np.asarray(h.cap, dtype=np.float64).tolist()
         # memoryview rows: indexing one gives a Python float, ten times faster than numpy's scalars
         views = [memoryview(D[i]) for i in range(len(D))]
+        aims = [[tuple(a) for a in h.aims(t).tolist()] if caps[t] < math.inf else [] for t in range(len(D))]
         self.rows = [
-            [(views[targets[j]], caps[targets[j]], consts[j]) for j in range(lo, hi)]
+            [(views[targets[j]], caps[targets[j]], consts[j], aims[targets[j]]) for j in range(lo, hi)]
             for lo, hi in zip(bounds, bounds[1:])
         ]
+        self.pos, self.alpha = (
+            (np.ascontiguousarray(h.pos, dtype=np.float64), float(h.alpha)) if any(aims) else (None, 0.0)
+        )
         self.bound = float(h.bound)
         self.bound_f: float | None = None
         self.index: dict[int, int] = {}  # state -> entry
@@ -79,11 +83,24 @@ class Search:
 
     def _h(self, x: int, q: int) -> float:
         best = self.c0[q]
-        for row, cap, const in self.rows[q]:
+        for row, cap, const, aims in self.rows[q]:
+            if aims:
+                cap = max(cap - self._potential(x, aims), 0.0)
             v = min(row[x], cap) + const
             if v < best:
                 best = v
         return best
+
+    def _potential(self, x: int, aims: list) -> float:
+        """:func:`tlplan.search.dijkstra_kernel.potential`, the same operations in the same order."""
+        px, py = float(self.pos[x, 0]), float(self.pos[x, 1])
+        best = math.inf
+        for ax, ay in aims:
+            dx, dy = px - ax, py - ay
+            e = dx * dx + dy * dy
+            if e < best:
+                best = e
+        return self.alpha * math.sqrt(best)
 
     def _relax(self, x: int, q: int, g: float, parent: int, edge: int, flags: int) -> None:
         """Record ``(x, q)`` reached at cost ``g`` if that is new or strictly better, and push it."""

@@ -25,6 +25,7 @@ from tlplan.search.distances import (
     all_pairs,
     arcs_graph,
     backend,
+    capped,
     distances_to_sets,
     nearest,
     reaches_to_sets,
@@ -98,8 +99,10 @@ def build(task: ProductTask) -> HeuristicTable:
         table.extra["distances_reused"] = reused
         table.precompute_s = time.perf_counter() - t0 - jit_s
         return table
-    D, reaches = reaches_to_sets(task.ts, sets)
-    advance_all(reaches, [np.inf] * len(reaches), stop=[*sets, np.array([task.start])])
+    aims = _aims(task, targets, parts.moves, parts.E)
+    D, reaches = reaches_to_sets(task.ts, sets, [nodes for nodes, _ in aims])
+    advance_all(reaches, [np.inf] * len(reaches), [groups or [*sets, [task.start]] for _, groups in aims])
+    parts.aimed(reaches)
     first = parts.table(D, _frontiers(reaches))
     lower = min((g + first(x, q) for x, q, g, _ in task.initial_states()), default=np.inf)
     parts.spent = time.perf_counter() - t0 - jit_s
@@ -124,11 +127,26 @@ class _Parts:
 
     def __post_init__(self):
         self.E = _epsilon_closure(self.task.tables, self.eps, self.task.lam)
+        self.aim_indptr = np.zeros(0, dtype=np.int64)  # no A* rows (whole or Dijkstra distances)
+        self.aim_xy, self.pos, self.alpha = np.zeros((0, 2)), np.zeros((1, 2)), 0.0
+
+    def aimed(self, reaches: list) -> None:
+        """Read the rows as the searches of ``reaches`` left them (A* rows with their aim points)."""
+        self.aim_indptr = np.cumsum([0] + [len(r.aim) for r in reaches], dtype=np.int64)
+        self.aim_xy = np.concatenate([r.aim for r in reaches]) if reaches else np.zeros((0, 2))
+        aimed = [r for r in reaches if len(r.aim)]
+        if aimed:
+            self.pos, self.alpha = aimed[0].pos, aimed[0].alpha
+
+    def lower(self, D: np.ndarray, cap: np.ndarray, row: int, nodes) -> np.ndarray:
+        """What row ``row`` of ``D`` (exact up to ``cap[row]``) proves about the distance of ``nodes``."""
+        aim = self.aim_xy[self.aim_indptr[row] : self.aim_indptr[row + 1]] if len(self.aim_indptr) else self.aim_xy
+        return capped(D[row], float(cap[row]), nodes, aim, self.pos, self.alpha)
 
     def table(self, D: np.ndarray, cap: np.ndarray) -> HeuristicTable:
         """The table of distances ``D`` known exactly up to ``cap`` (per row)."""
         tables, lam, targets = self.task.tables, self.task.lam, self.targets
-        M = self.M = _target_minima(D, cap, targets)
+        M = self.M = _target_minima(functools.partial(self.lower, D, cap), targets)
         H = _abstract_cost_to_go(tables, self.moves, self.eps, M, lam)
         c0, row_indptr, row_target, row_const = _rows(tables, self.moves, H, self.E, targets.row, lam)
         return HeuristicTable(
@@ -148,6 +166,10 @@ class _Parts:
                 "rows": len(row_target),
                 "jit_s": self.jit_s,
             },
+            aim_indptr=self.aim_indptr,
+            aim_xy=self.aim_xy,
+            pos=self.pos,
+            alpha=self.alpha,
         )
 
     def radii(self, table: HeuristicTable, D: np.ndarray, cap: np.ndarray, bound: float) -> np.ndarray:
@@ -158,7 +180,7 @@ class _Parts:
         puts ``f`` above the bound.
         """
         tables, start = self.task.tables, self.task.start
-        at_start = np.array([min(D[t, start], cap[t]) for t in range(len(D))])
+        at_start = np.array([self.lower(D, cap, t, [start])[0] for t in range(len(D))])
         G = _cost_to_come(self.task, self.moves, self.eps, self.M, at_start, self.targets)
         state = np.repeat(np.arange(tables.n_states), np.diff(table.row_indptr))
         least = np.full(len(D), np.inf)
@@ -239,13 +261,50 @@ def _per_target(moves: _Moves, targets: _Targets) -> _Moves:
     return chosen
 
 
-def _target_minima(D: np.ndarray, cap: np.ndarray, targets: _Targets) -> np.ndarray:
-    """``M[t, u]``: least ``D_u(y)`` (capped) over the nodes ``y`` of target ``t`` (0 for dense ``u``)."""
+def _target_minima(lower, targets: _Targets) -> np.ndarray:
+    """``M[t, u]``: least ``D_u(y)`` (as far as known: ``lower(row, nodes)``) over the nodes ``y`` of
+    target ``t`` (0 for dense ``u``)."""
     M = np.zeros((len(targets.row), len(targets.row)))
     for u in np.flatnonzero(targets.row >= 0):
         r = targets.row[u]
-        M[:, u] = [min(D[r][nodes].min(), cap[r]) for nodes in targets.nodes]
+        M[:, u] = [lower(r, nodes).min() for nodes in targets.nodes]
     return M
+
+
+#: A target's search heads for the places where the search will need its distances (an A*)
+#: when they are at most this many nodes; otherwise it is a Dijkstra.
+AIM_MAX = 16
+
+
+def _aims(task: ProductTask, targets: _Targets, moves: _Moves, E: np.ndarray) -> list[tuple[list, list]]:
+    """Per distance row, ``(aim nodes, stop groups)``: where the states that read the row are entered.
+
+    A state ``q`` is entered where the robot stands when the PA reaches it: at the
+    start (an initial state, or deletions from one) or at a node of target ``u``
+    (a move at ``u`` into ``q``, or into a state with a deletion chain to ``q``).
+    Row ``t`` is read by the states with a deletion chain to a move at ``t``.  Its
+    search aims at the entry nodes of those states, when they are few
+    (:data:`AIM_MAX`, no dense letter), and phase 1 stops once it has settled one
+    node of each of those targets (and the start, if it is one); otherwise
+    ``([], [])``: a Dijkstra run until every target and the start are settled.
+    """
+    tables, T = task.tables, len(targets.row)
+    chain = np.isfinite(E)  # chain[q, q1]: deletions lead from q to q1
+    entered = np.zeros((tables.n_states, T + 1), dtype=bool)  # column T: the start
+    entered[moves.dst, moves.letter] = True
+    entered[[q for _, q, _, _ in task.initial_states()], T] = True
+    entry = (chain.T.astype(np.int64) @ entered) > 0  # entry[q, u]
+    move_at = np.zeros((tables.n_states, T), dtype=bool)
+    move_at[moves.src, moves.letter] = True
+    reads = ((chain.astype(np.int64) @ move_at) > 0) & ~tables.accepting[:, None]  # reads[q, t]
+    serves = (reads.T.astype(np.int64) @ entry) > 0  # serves[t, u]: row t is read where u enters
+    aims = []
+    for t in np.flatnonzero(targets.row >= 0):
+        where = np.flatnonzero(serves[t])
+        groups = [np.array([task.start]) if u == T else targets.nodes[u] for u in where]
+        few = all(u == T or targets.row[u] >= 0 for u in where) and sum(map(len, groups)) <= AIM_MAX
+        aims.append((np.concatenate(groups).tolist(), groups) if few and groups else ([], []))
+    return aims
 
 
 def _abstract_cost_to_go(tables: LetterTables, letter: _Moves, eps: _Moves, M: np.ndarray, lam: float) -> np.ndarray:

@@ -10,11 +10,15 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from tlplan.search.distances import capped
+
 
 @dataclass
 class HeuristicTable:
-    """``h(x, q) = min(c0[q], min_j min(D[t_j, x], cap[t_j]) + row_const[j])``, ``t_j = row_target[j]``,
-    over the rows ``j`` of ``q``.
+    """``h(x, q) = min(c0[q], min_j capped_{t_j}(x) + row_const[j])``, ``t_j = row_target[j]``,
+    over the rows ``j`` of ``q``, where ``capped_t(x) = min(D[t, x], cap[t])``, or
+    ``min(D[t, x], max(cap[t] - p_t(x), 0))`` for a row with aim points
+    (:func:`tlplan.search.distances.capped`).
 
     The rows of PA state ``q`` are ``row_indptr[q]:row_indptr[q+1]``.  ``h = inf``
     means ``(x, q)`` cannot reach acceptance; engines prune such states.  Row
@@ -40,6 +44,13 @@ class HeuristicTable:
         Construction facts for reports (sizes, parameters).
     cap : ndarray of float64, shape (n_targets,)
         Default all ``inf``.
+    aim_indptr : ndarray of int64, shape (n_targets + 1,)
+        Row ``t``'s search was an A* towards the points ``aim_xy[aim_indptr[t]:aim_indptr[t+1]]``
+        (none: a Dijkstra); ``p_t(x) = alpha * |pos[x] - nearest of them|``.  Default: none.
+    aim_xy : ndarray of float64, shape (k, 2)
+    pos : ndarray of float64, shape (n_nodes, 2) or (1, 2)
+        Node coordinates, read only by rows with aim points.
+    alpha : float
     bound : float
         The table guides as well as an uncapped one every state whose ``f``
         stays within ``bound``.  An engine that would expand a state of larger
@@ -63,10 +74,20 @@ class HeuristicTable:
     cap: np.ndarray = field(default_factory=lambda: np.zeros(0))
     bound: float = np.inf
     widen: Callable[[float], HeuristicTable] | None = field(default=None, repr=False)
+    aim_indptr: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=np.int64))
+    aim_xy: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))
+    pos: np.ndarray = field(default_factory=lambda: np.zeros((1, 2)), repr=False)
+    alpha: float = 0.0
 
     def __post_init__(self):
         if self.cap.size == 0 and len(self.D):
             self.cap = np.full(len(self.D), np.inf)
+        if self.aim_indptr.size == 0:
+            self.aim_indptr = np.zeros(len(self.D) + 1, dtype=np.int64)
+
+    def aims(self, t: int) -> np.ndarray:
+        """Row ``t``'s aim points (``(0, 2)``: its distances came from a Dijkstra)."""
+        return self.aim_xy[self.aim_indptr[t] : self.aim_indptr[t + 1]]
 
     @classmethod
     def constant(
@@ -95,16 +116,17 @@ class HeuristicTable:
         )
 
     def __call__(self, x: int, q: int) -> float:
-        lo, hi = self.row_indptr[q], self.row_indptr[q + 1]
         best = float(self.c0[q])
-        if hi > lo:
-            rows = self.row_target[lo:hi]
-            best = min(best, float(np.min(np.minimum(self.D[rows, x], self.cap[rows]) + self.row_const[lo:hi])))
+        for j in range(self.row_indptr[q], self.row_indptr[q + 1]):
+            t = self.row_target[j]
+            lower = capped(self.D[t], float(self.cap[t]), [x], self.aims(t), self.pos, self.alpha)[0]
+            best = min(best, float(lower + self.row_const[j]))
         return best
 
     def arrays(self) -> tuple:
         """The arrays the kernel reads, in :func:`tlplan.search.kernel.evaluate`'s order."""
-        return self.c0, self.row_indptr, self.row_target, self.row_const, self.D, self.cap
+        heads = self.c0, self.row_indptr, self.row_target, self.row_const, self.D, self.cap
+        return (*heads, self.aim_indptr, self.aim_xy, self.pos, np.array([self.alpha]))
 
     @property
     def nbytes(self) -> int:
