@@ -9,7 +9,10 @@ cache warmed first, as ``tlplan warmup`` leaves it):
 * **first load**: country-wide phi1 with an empty graph cache (parse + convert + cache);
 * **cached**: country-wide phi1 (one random place per proposition) and a
   *local* phi1 (places within 5 km of the start), ``runs`` times each;
-* **h0 (local)**: the zero heuristic on the local task, whose J the default must equal.
+* **h0 (local)**: the zero heuristic on the local task, whose J the default must equal;
+* **cold JIT**: country-wide phi1 with an empty numba cache (a fresh container);
+* the country-wide J is checked against the chain of shortest paths start -> groceries ->
+  fuel -> bakery computed by scipy (:func:`chain_cost`).
 
 The report, its own file (``docs/benchmarks-scale.md``), sets the figures
 against issue 15's targets, with the machine's load average at each run.
@@ -120,26 +123,55 @@ def run_scale_bench(
     subprocess.run([sys.executable, "-m", "tlplan.cli", "warmup", "-q"], capture_output=True, check=False)
     cache = workdir / f"cache-{time.time_ns()}"  # empty: the first run loads from the text
 
-    def measure(task: str, kind: str, cache_dir: Path, heuristic: str = "admissible", engine: str = "auto"):
+    def measure(task: str, kind: str, cache_dir: Path, heuristic="admissible", engine="auto", env=None):
         progress(f"{task} phi1: {kind}")
         before = os.getloadavg()[0]
-        doc, wall, error = run_solve(problems[task], heuristic, engine, None, cache_dir, time_limit)
+        doc, wall, error = run_solve(problems[task], heuristic, engine, None, cache_dir, time_limit, env=env)
         return ScaleRun(task, kind, doc, wall, (before, os.getloadavg()[0]), error)
 
     measured = [measure("country-wide", "first load", cache)]
     for _ in range(runs):
         measured += [measure("country-wide", "cached", cache), measure("local", "cached", cache)]
     measured.append(measure("local", "h0", cache, heuristic="zero", engine="kernel"))
+    cold = workdir / f"xdg-{time.time_ns()}"  # an empty numba cache, as in a fresh container
+    measured.append(measure("country-wide", "cold JIT", cache, env={**os.environ, "XDG_CACHE_HOME": str(cold)}))
+    progress("country-wide phi1: the chain of shortest paths, by scipy")
+    reference = chain_cost(problems["country-wide"], cache)
     _remove_tree(cache)  # 2.3 GB for the USA size
+    _remove_tree(cold)
     from tlplan.report.scale import report
 
     command = "tlplan bench " + " ".join(sys.argv[2:]) if sys.argv[1:2] == ["bench"] else "tlplan bench --scale"
-    text = report(measured, command=command, machine=_machine(), seed=seed, n_nodes=n_nodes, usa=n_nodes == USA_NODES)
+    text = report(
+        measured,
+        command=command,
+        machine=_machine(),
+        seed=seed,
+        n_nodes=n_nodes,
+        usa=n_nodes == USA_NODES,
+        country_reference=reference,
+    )
     if output is not None:
         from tlplan.report.output import write_atomic
 
         write_atomic(output, text)
     return text
+
+
+def chain_cost(problem_path: Path, cache_dir: Path) -> float:
+    """The optimal J of phi1 with one place per proposition, independently of the planner:
+    start -> groceries -> fuel -> bakery along shortest paths (scipy's Dijkstra, three searches)."""
+    from scipy.sparse import csr_matrix
+    from scipy.sparse.csgraph import dijkstra
+
+    from tlplan import load_problem
+    from tlplan.planner import load_env
+
+    ts = load_env(load_problem(problem_path), cache_dir)
+    stops = [ts.start] + [int(ts.labels[p][0]) for p in COUNTS]  # COUNTS is in phi1's order
+    graph = csr_matrix((ts.weights, ts.indices, ts.indptr), shape=(ts.n_nodes, ts.n_nodes))
+    legs = dijkstra(graph, indices=stops[:-1])
+    return float(sum(legs[i, stops[i + 1]] for i in range(len(stops) - 1)))
 
 
 def _remove_tree(folder: Path) -> None:

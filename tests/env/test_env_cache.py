@@ -134,6 +134,18 @@ def test_entries_open_memory_mapped_with_the_reversed_graph(tmp_path):
     assert sorted(zip(tails, ts.indices, ts.weights)) == sorted(zip(rev_indices, rev_tails, rev_weights))
 
 
+def test_the_least_length_per_distance_is_stored_with_the_map(tmp_path):
+    from tlplan.env.synthetic import road_network
+
+    ts = road_network(300, 800, seed=4)
+    alpha = ts.length_per_distance()
+    cache = GraphCache(tmp_path)
+    cache.transition_system("k", lambda: ts)
+    back = cache.transition_system("k", lambda: pytest.fail("rebuilt"))
+    assert back.meta["_length_per_distance"] == alpha  # read, not computed again
+    assert back.length_per_distance() == alpha and 0.9 < alpha <= 1.0  # lengths: rounded straight lines
+
+
 def test_file_digests_are_remembered_until_the_file_changes(tmp_path, monkeypatch):
     from tlplan.env import cache as cache_module
 

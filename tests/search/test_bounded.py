@@ -13,7 +13,7 @@ from search_problems import close, labelled, make_tables, random_tables, replay_
 
 from tlplan.env.grid import grid_ts
 from tlplan.search import ENGINES, solve
-from tlplan.search.distances import Graph, Reach, arcs_graph, nearest
+from tlplan.search.distances import Graph, Reach, aim_potential, arcs_graph, capped, nearest
 from tlplan.search.heuristics import admissible
 from tlplan.search.task import ProductTask
 
@@ -43,12 +43,14 @@ def local_task(seed: int, spread: int) -> ProductTask:
 def test_bounded_heuristic_is_optimal_with_every_engine(seed, spread):
     task = local_task(seed, spread)
     optimal = solve(task, "zero", "kernel")
-    for engine in ENGINES:
-        result = solve(task, "admissible", engine)
+    results = {engine: solve(task, "admissible", engine) for engine in ENGINES}
+    for engine, result in results.items():
         assert result.status == optimal.status, engine
         if result.status == "found":
             assert close(result.cost, optimal.cost), engine
             assert close(replay_cost(task, result), result.cost), engine
+    # the Python engine reads the (aimed, capped) table as the kernel does: the same search
+    assert results["python"].expanded == results["kernel"].expanded
 
 
 @settings(max_examples=40, deadline=None)
@@ -118,3 +120,69 @@ def test_reach_pauses_resumes_and_bounds_from_below():
     stopped = Reach(graph, [0])
     stopped.advance(stop=[[5], [9]])
     assert stopped.dist[5] <= stopped.frontier and stopped.dist[9] <= stopped.frontier
+
+
+def plane_graph(seed: int, n: int = 300):
+    """Random arcs between random points, at least as long as the straight line (alpha = 1)."""
+    rng = np.random.default_rng(seed)
+    pos = rng.uniform(0, 50, size=(n, 2))
+    tails, heads = rng.integers(n, size=1500), rng.integers(n, size=1500)
+    lengths = np.hypot(*(pos[tails] - pos[heads]).T) * rng.choice([1.0, 1.2, 2.0], 1500)
+    return arcs_graph(n, tails, heads, lengths), pos
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.integers(0, 2**31 - 1), st.integers(1, 3))
+def test_an_aimed_reach_bounds_from_below_consistently_and_is_exact_where_settled(seed, n_aims):
+    graph, pos = plane_graph(seed)
+    exact = nearest(graph, [0, 7])
+    aim = pos[np.arange(10, 10 + n_aims)]
+    reach = Reach(graph, [0, 7], aim=aim, pos=pos, alpha=1 - 1e-9)
+    potential = aim_potential(reach.pos, reach.aim, reach.alpha, np.arange(len(pos)))
+    tails = np.repeat(np.arange(graph.n_nodes), np.diff(graph.indptr))
+    for radius in (0.0, 5.0, 20.0, 60.0, np.inf):
+        reach.advance(radius)
+        assert reach.frontier > radius or reach.frontier == np.inf
+        lower = capped(reach.dist, reach.frontier, np.arange(len(pos)), reach.aim, reach.pos, reach.alpha)
+        assert np.all(lower <= exact + 1e-9)
+        settled = reach.dist + potential <= reach.frontier
+        assert np.allclose(lower[settled], exact[settled])
+        # consistent along every arc (distances from the sources: lower(head) <= lower(tail) + length)
+        assert np.all(lower[graph.indices] <= lower[tails] + graph.weights + 1e-9)
+    assert np.array_equal(reach.dist, exact)
+
+
+def test_an_aimed_reach_stops_once_its_aim_points_are_settled():
+    graph, pos = plane_graph(5)
+    exact = nearest(graph, [0])
+    reach = Reach(graph, [0], aim=pos[[5, 9]], pos=pos, alpha=1 - 1e-9)
+    reach.advance(stop=[[5], [9]])
+    assert reach.dist[5] == exact[5] and reach.dist[9] == exact[9]
+    assert np.isfinite(reach.dist).sum() < np.isfinite(exact).sum()  # it did not run dry
+
+
+def country_task(aim_max: int, monkeypatch) -> tuple[ProductTask, object]:
+    """a, then b, then c, at far corners of an open 120x120 grid, from the fourth corner."""
+    monkeypatch.setattr(admissible, "AIM_MAX", aim_max)
+    ts = grid_ts(np.zeros((120, 120), dtype=bool), connectivity=8)
+    index = {tuple(k): i for i, k in enumerate(ts.keys)}
+    ts.start = index[(0, 0)]
+    places = {"a": [index[(119, 0)]], "b": [index[(119, 119)]], "c": [index[(60, 119)]]}
+    node_letter, letters = labelled(ts, places, ["a", "b", "c"])
+    has = {p: (lambda L, p=p: p in L) for p in "abc"}
+    moves = [(q, lambda L, p=p: has[p](L), q + 1, 0) for q, p in enumerate("abc")]
+    moves += [(q, lambda L, p=p: not has[p](L), q, 0) for q, p in enumerate("abc")]
+    task = ProductTask(ts, make_tables(4, 0, {3}, letters, moves + [(3, lambda L: True, 3, 0)]), node_letter)
+    return task, admissible.build(task)
+
+
+def test_aimed_searches_touch_less_of_the_map_for_the_same_plan(monkeypatch):
+    aimed_task, aimed = country_task(admissible.AIM_MAX, monkeypatch)
+    discs_task, discs = country_task(0, monkeypatch)
+    assert len(aimed.aim_xy) == 3 and len(discs.aim_xy) == 0
+    touched = [np.isfinite(table.D).sum() for table in (aimed, discs)]
+    assert touched[0] < 0.6 * touched[1]
+    optimal = solve(aimed_task, "zero", "kernel").cost
+    for engine in ENGINES:
+        assert close(solve(aimed_task, "admissible", engine).cost, optimal), engine
+        assert close(solve(discs_task, "admissible", engine).cost, optimal), engine

@@ -55,3 +55,5 @@ def test_small_work_runs_in_python_large_on_compiled_code_or_scipy(monkeypatch, 
     assert distances.backend(1000, distances.COMPILED_MIN_WORK // 1000) == expected
     monkeypatch.setitem(sys.modules, "numba", object())  # numba loaded already: no cost left to save
     assert distances.backend(1000, distances.PYTHON_MAX_WORK // 1000 + 1) == expected
+    # a continental map's searches: worth compiling the Dijkstra, cached or not
+    assert distances.backend(1000, distances.COMPILE_MIN_WORK // 1000) == "compiled"

@@ -8,8 +8,13 @@ import math
 TARGETS_NOTE = "issue 15's targets, on this machine"
 
 
-def report(runs: list, *, command: str, machine: str, seed: int, n_nodes: int, usa: bool) -> str:
-    """The report: a targets table, then one row per ``tlplan solve`` process."""
+def report(
+    runs: list, *, command: str, machine: str, seed: int, n_nodes: int, usa: bool, country_reference: float | None
+) -> str:
+    """The report: a targets table, then one row per ``tlplan solve`` process.
+
+    ``country_reference``: the country-wide task's optimal J computed apart (scipy).
+    """
     first = [r for r in runs if r.kind == "first load"]
     wide = [r for r in runs if r.task == "country-wide" and r.kind == "cached"]
     local = [r for r in runs if r.task == "local" and r.kind == "cached"]
@@ -27,7 +32,8 @@ def report(runs: list, *, command: str, machine: str, seed: int, n_nodes: int, u
         "- task: Table I's φ1 `F (groceries & F (fuel & F bakery))`, one place per proposition: *country-wide*"
         " (random nodes, start at node 1, a corner) and *local* (random nodes within 5 km of a start at the"
         " map's centre)",
-        "- every row is one whole `tlplan solve` process (default engine and heuristic, numba's cache warm);"
+        "- every row is one whole `tlplan solve` process (default engine and heuristic, numba's cache warm but"
+        " for `cold JIT`);"
         " `after load s` is automata + precomputation + search, `wall s` the whole process",
         "",
         f"## Targets ({TARGETS_NOTE})",
@@ -40,7 +46,8 @@ def report(runs: list, *, command: str, machine: str, seed: int, n_nodes: int, u
         _target("first load of the DIMACS graph ≤ 40 s", _max(first, "load_s"), 40.0),
         _target("cached load ≤ 2 s", _max(wide + local, "load_s"), 2.0),
         _target("peak RSS ≤ 4 GB (cached solves)", _max(wide + local, "peak_rss_mb"), 4000.0, unit=" MB"),
-        _optimal(local, h0),
+        _optimal("local φ1: J equal to h0's", local, h0[0].cost if h0 else None),
+        _optimal("country-wide φ1: J equal to scipy's chain of shortest paths", wide + first, country_reference),
         "",
         "## Runs",
         "",
@@ -51,8 +58,9 @@ def report(runs: list, *, command: str, machine: str, seed: int, n_nodes: int, u
     lines += [_row(r) for r in runs]
     lines += [
         "",
-        "`radii`: how far each target's Dijkstra went (`all`: the whole map); the bounded precomputation is"
-        " described in [heuristics.md](heuristics.md#bounded-precomputation).",
+        "`radii`: how far each target's search went, as the least key it left (distance plus the A*'s"
+        " straight-line potential; `all`: the whole map); the bounded precomputation is described in"
+        " [heuristics.md](heuristics.md#bounded-precomputation).",
         "",
     ]
     return "\n".join(lines)
@@ -74,13 +82,12 @@ def _target(what: str, measured, limit: float, unit: str = " s") -> str:
     return f"| {what} | max {measured:,.2f}{unit} | {'yes' if measured <= limit else 'no'} |"
 
 
-def _optimal(local: list, h0: list) -> str:
-    costs = {r.cost for r in local if r.cost is not None}
-    reference = h0[0].cost if h0 and h0[0].cost is not None else None
+def _optimal(what: str, runs: list, reference: float | None) -> str:
+    costs = {r.cost for r in runs if r.cost is not None}
     if reference is None or not costs:
-        return "| local φ1: J equal to h0's | – | – |"
+        return f"| {what} | – | – |"
     same = all(abs(c - reference) <= 1e-9 * max(1.0, reference) for c in costs)
-    return f"| local φ1: J equal to h0's | {sorted(costs)} vs {reference} | {'yes' if same else 'no'} |"
+    return f"| {what} | {sorted(costs)} vs {reference} | {'yes' if same else 'no'} |"
 
 
 def _row(r) -> str:

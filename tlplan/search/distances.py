@@ -12,6 +12,9 @@ the work, ``arcs x sources``, and on what is already compiled:
   it (``tlplan warmup``) and the work pays for loading numba and it (about
   0.45 s; :data:`COMPILED_MIN_WORK`), or numba is loaded already: it runs
   without the GIL, one target per core;
+* ``compiled`` too, cached or not, from :data:`COMPILE_MIN_WORK` (a continental
+  map): compiling it costs less than scipy's whole-map searches, and only it can
+  stop early (:class:`Reach`);
 * ``scipy`` (``scipy.sparse.csgraph.dijkstra`` with ``min_only``) otherwise: no
   compile, about 60 ms per target on a 378,040-node graph (1.1 million arcs).
 
@@ -37,6 +40,9 @@ PYTHON_MAX_WORK = 100_000
 #: From this many, the compiled Dijkstra on two cores (~27 ns an arc) saves what loading numba
 #: costs (~0.45 s) against scipy (~53 ns an arc, 0.14 s to import): some ten targets on 378k nodes.
 COMPILED_MIN_WORK = 12_000_000
+#: From this many, compiling the Dijkstra first (about 2 s with numba's import, once) beats scipy's
+#: whole-map searches even when nothing is cached: a continental map's targets, not a city's.
+COMPILE_MIN_WORK = 100_000_000
 BACKENDS = ("python", "compiled", "scipy")
 
 
@@ -70,7 +76,7 @@ def backend(n_arcs: int, n_searches: int) -> str:
         return "python"
     if (work >= COMPILED_MIN_WORK or "numba" in sys.modules) and jitcache.is_cached("dijkstra"):
         return "compiled"
-    return "scipy"
+    return "compiled" if work >= COMPILE_MIN_WORK else "scipy"
 
 
 def nearest_to_each(graph: Graph, source_sets: list, how: str | None = None) -> np.ndarray:
