@@ -63,9 +63,7 @@ class Search:
             [(views[targets[j]], caps[targets[j]], consts[j], aims[targets[j]]) for j in range(lo, hi)]
             for lo, hi in zip(bounds, bounds[1:])
         ]
-        self.pos, self.alpha = (
-            (np.ascontiguousarray(h.pos, dtype=np.float64), float(h.alpha)) if any(aims) else (None, 0.0)
-        )
+        self.pos, self.alpha = np.ascontiguousarray(h.pos, dtype=np.float64), float(h.alpha)
         self.bound = float(h.bound)
         self.bound_f: float | None = None
         self.index: dict[int, int] = {}  # state -> entry
