@@ -130,4 +130,5 @@ class HeuristicTable:
 
     @property
     def nbytes(self) -> int:
-        return sum(a.nbytes for a in self.arrays())
+        """The table's own arrays (``pos`` is the map's)."""
+        return sum(a.nbytes for a in self.arrays() if a is not self.pos)
