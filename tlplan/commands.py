@@ -442,8 +442,8 @@ def warmup_command(check: bool, quiet: bool) -> int:
     say whether it is there: exit 0 if so, 1 if not); a JSON report on stdout."""
     import json
 
+    from tlplan import jitcache
     from tlplan.report.output import emit
-    from tlplan.search import jitcache
 
     show_notices(quiet)
     parts = {part: {"cached": jitcache.is_cached(part)} for part in jitcache.PARTS}

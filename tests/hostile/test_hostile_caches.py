@@ -120,7 +120,7 @@ def test_truncated_graph_entry_is_rebuilt(town_plan, tmp_path):
 
 #: A compiled function through tlplan's njit, in a file of its own (numba caches by source file).
 MODULE = """\
-from tlplan.search.jitcache import njit
+from tlplan.jitcache import njit
 
 @njit(cache=True)
 def f(x):

@@ -35,9 +35,9 @@ FORBIDDEN = {
     "tlplan/specs.py": ("tlplan",),  # the standard library and tlplan.settings only (ALLOWED)
     "tlplan/schema.py": RUNNERS + DOWNSTREAM + ("tlplan.problem",),
     "tlplan/problem.py": RUNNERS + tuple(m for m in DOWNSTREAM if m != "tlplan.logic"),  # formulas are parsed early
-    # env reads numba's cache helper (tlplan.search.jitcache) for its compiled DIMACS reader
     "tlplan/env/": RUNNERS
-    + ("tlplan.problem", "tlplan.schema", "tlplan.logic", "tlplan.relax", "tlplan.plan", "tlplan.report"),
+    + ("tlplan.problem", "tlplan.schema", "tlplan.logic", "tlplan.relax", "tlplan.search", "tlplan.plan")
+    + ("tlplan.report",),
     "tlplan/logic/": RUNNERS
     + ("tlplan.problem", "tlplan.env", "tlplan.relax", "tlplan.search", "tlplan.plan", "tlplan.report"),
     "tlplan/relax/": RUNNERS + ("tlplan.problem", "tlplan.env", "tlplan.search", "tlplan.plan", "tlplan.report"),

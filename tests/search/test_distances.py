@@ -10,8 +10,9 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from search_problems import random_ts
 
+from tlplan import jitcache
 from tlplan.env import ts as ts_module
-from tlplan.search import distances, jitcache
+from tlplan.search import distances
 from tlplan.search.distances import BACKENDS, arcs_graph, distances_to_sets, nearest_to_each
 
 

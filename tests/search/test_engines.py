@@ -11,8 +11,9 @@ from hypothesis import strategies as st
 from search_problems import close, f_a_then_b_relaxed, fa_and_fb, labelled, random_task, replay_cost
 from test_heuristics import cost_to_go, line_task
 
+from tlplan import jitcache
 from tlplan.env.grid import grid_ts
-from tlplan.search import ENGINES, HEURISTICS, Limits, auto, jitcache, solve
+from tlplan.search import ENGINES, HEURISTICS, Limits, auto, solve
 from tlplan.search.heuristics.table import HeuristicTable
 from tlplan.search.kernel import INITIAL_CAPACITY
 from tlplan.search.task import ProductTask

@@ -10,7 +10,7 @@ from pathlib import Path
 import pytest
 from numba.core import config
 
-from tlplan.search import jitcache
+from tlplan import jitcache
 
 
 def test_cache_dir_follows_xdg(monkeypatch, tmp_path):

@@ -155,7 +155,7 @@ def _read_table(
 
 def _compiled():
     """The compiled line reader, imported once numba's cache location is set."""
-    from tlplan.search import jitcache
+    from tlplan import jitcache
 
     jitcache.configure()
     jitcache.heal_numba_cache()

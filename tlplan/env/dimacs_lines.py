@@ -76,7 +76,7 @@ def compile_scanner() -> bool:
 
     For ``tlplan warmup``: a read-only byte buffer (a memory map), int32 node ids, float64 values.
     """
-    from tlplan.search.jitcache import compiled_now
+    from tlplan.jitcache import compiled_now
 
     buf = np.frombuffer(b"a 1 1 7\n", dtype=np.uint8)
     count_lines(buf, 0)

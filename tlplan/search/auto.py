@@ -7,7 +7,7 @@ s on a 2-core machine).  A search that keeps going is handed over, from where it
 stands, to :mod:`tlplan.search.kernel`:
 
 * after :data:`HANDOFF_CACHED` expansions when numba's cache holds the kernel
-  (:func:`tlplan.search.jitcache.is_cached`);
+  (:func:`tlplan.jitcache.is_cached`);
 * after :data:`HANDOFF_COMPILE` expansions when it would have to be compiled:
   about as long in Python (some 100,000 expansions a second) as the compile
   takes (10-15 s), the ski-rental rule -- a search that needs the kernel takes
@@ -23,7 +23,8 @@ from __future__ import annotations
 
 import time
 
-from tlplan.search import jitcache, python_astar
+from tlplan import jitcache
+from tlplan.search import python_astar
 from tlplan.search.heuristics.table import HeuristicTable
 from tlplan.search.limits import BUDGET, LimitWatch, run_in_chunks
 from tlplan.search.task import ProductTask, SearchResult

@@ -12,8 +12,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from tlplan.jitcache import compiled_now, njit
 from tlplan.search.heap import pop_min, push_min
-from tlplan.search.jitcache import compiled_now, njit
 
 
 @njit(cache=True, nogil=True)

@@ -19,7 +19,7 @@ the work, ``arcs x sources``, and on what is already compiled:
   compile, about 60 ms per target on a 378,040-node graph (1.1 million arcs).
 
 :func:`backend` says which, so a caller can load the compiled one before its clock
-starts (:func:`tlplan.search.jitcache.compile_part`) and report the choice.
+starts (:func:`tlplan.jitcache.compile_part`) and report the choice.
 """
 
 from __future__ import annotations
@@ -32,8 +32,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from tlplan import jitcache
 from tlplan.env.ts import TransitionSystem, csr_from_arcs
-from tlplan.search import jitcache
 
 #: Up to this many arc relaxations (arcs x sources) plain Python is faster than importing scipy.
 PYTHON_MAX_WORK = 100_000

@@ -7,7 +7,7 @@ kernel, which saves a call (and reference counting) per heap operation.
 
 from __future__ import annotations
 
-from tlplan.search.jitcache import njit
+from tlplan.jitcache import njit
 
 
 @njit(cache=True, inline="always")

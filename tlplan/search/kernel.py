@@ -20,11 +20,11 @@ import time
 
 import numpy as np
 
-from tlplan.search import jitcache
+from tlplan import jitcache
+from tlplan.jitcache import compiled_now, njit
 from tlplan.search.dijkstra_kernel import potential
 from tlplan.search.heap import heap_pop, heap_push
 from tlplan.search.heuristics.table import HeuristicTable
-from tlplan.search.jitcache import compiled_now, njit
 from tlplan.search.limits import BOUND, BUDGET, EXHAUSTED, FOUND, STATUS, LimitWatch, run_in_chunks
 from tlplan.search.python_astar import CLOSED, EPS, Search, path_of
 from tlplan.search.task import ProductTask, SearchResult

@@ -18,8 +18,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from tlplan import jitcache
 from tlplan.relax.tables import LetterTables
-from tlplan.search import jitcache
 from tlplan.search.distances import (
     advance_all,
     all_pairs,

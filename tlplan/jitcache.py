@@ -160,7 +160,7 @@ def fingerprint() -> str:
     """What numba's cache of our code depends on, as one digest."""
     from importlib.metadata import PackageNotFoundError, version
 
-    package = Path(__file__).resolve().parent.parent
+    package = Path(__file__).resolve().parent
     facts = [sys.version, platform.machine(), _cpu_model()]
     try:
         facts.append(version("numba"))
