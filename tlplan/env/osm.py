@@ -25,7 +25,7 @@ from __future__ import annotations
 import contextlib
 import importlib.metadata
 import re
-from collections.abc import Iterator, Mapping
+from collections.abc import Callable, Iterator, Mapping
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -105,7 +105,7 @@ def read_osm(
     """
     conditions = network_conditions(network_type)
     bidirectional = _bidirectional_types()
-    ways = [w for w in _highway_ways(file) if all(_holds(c, w.tags) for c in conditions)]
+    ways = list(_highway_ways(file, lambda tags: all(_holds(c, tags) for c in conditions)))
     if not ways:
         raise EnvironmentLoadError(f"{file}: no '{network_type}' streets in this extract")
     ids, lat, lon, tails, heads, seg_way = _segments(ways, network_type in bidirectional)
@@ -184,10 +184,11 @@ class _Way:
 
     __slots__ = ("tags", "refs", "lat", "lon")
 
-    def __init__(self, way: osmium.osm.Way, file: Path):
-        self.tags = dict(way.tags)
-        self.refs = [n.ref for n in way.nodes]
-        locations = [n.location for n in way.nodes]
+    def __init__(self, way: osmium.osm.Way, tags: dict[str, str], file: Path):
+        self.tags = tags
+        nodes = list(way.nodes)  # one pass: each access is a call into pyosmium
+        self.refs = [n.ref for n in nodes]
+        locations = [n.location for n in nodes]
         if not all(loc.valid() for loc in locations):
             raise EnvironmentLoadError(
                 f"{file}: way {way.id} references nodes missing from the file: the extract was clipped "
@@ -197,10 +198,14 @@ class _Way:
         self.lon = [loc.lon for loc in locations]
 
 
-def _highway_ways(file: Path) -> Iterator[_Way]:
+def _highway_ways(file: Path, wanted: Callable[[dict[str, str]], bool]) -> Iterator[_Way]:
+    """The highway ways whose tags are ``wanted``; only those have their nodes copied out
+    (most of the read's time: the network type's filter drops, e.g., every footway first)."""
     for obj in _objects(file, osmium.filter.KeyFilter("highway")):
         if isinstance(obj, osmium.osm.Way):  # what obj.is_way() tests
-            yield _Way(obj, file)
+            tags = dict(obj.tags)
+            if wanted(tags):
+                yield _Way(obj, tags, file)
 
 
 def _objects(file: Path, *filters: object, areas: bool = False) -> Iterator[OSMEntity]:
