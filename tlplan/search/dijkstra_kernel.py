@@ -52,7 +52,7 @@ def advance(indptr, indices, weights, dist, key, node, size, radius, stop_indptr
 def potential(pos, aim, alpha, x):
     """``alpha`` times the straight-line distance from node ``x`` to the nearest ``aim`` point (0 without any).
 
-    Written as :func:`tlplan.search.heuristics.table.aim_potential` computes it, operation for
+    Written as :func:`tlplan.search.distances.aim_potential` computes it, operation for
     operation, so both give the same floats.
     """
     if len(aim) == 0:

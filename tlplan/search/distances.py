@@ -96,7 +96,7 @@ def nearest_to_each(graph: Graph, source_sets: list, how: str | None = None) -> 
     """
     how = how or backend(graph.n_arcs, len(source_sets))
     sets = [np.asarray(s, dtype=np.int64) for s in source_sets]
-    D = np.empty((len(sets), graph.n_nodes))
+    D = unpaged_table(len(sets), graph.n_nodes)
     if how == "python":
         lists = graph.indptr.tolist(), graph.indices.tolist(), graph.weights.tolist()
         for i, sources in enumerate(sets):

@@ -127,7 +127,8 @@ class _Parts:
 
     def __post_init__(self):
         self.E = _epsilon_closure(self.task.tables, self.eps, self.task.lam)
-        self.aim_indptr = np.zeros(0, dtype=np.int64)  # no A* rows (whole or Dijkstra distances)
+        rows = int((self.targets.row >= 0).sum())
+        self.aim_indptr = np.zeros(rows + 1, dtype=np.int64)  # no A* rows (whole or Dijkstra distances)
         self.aim_xy, self.pos, self.alpha = np.zeros((0, 2)), np.zeros((1, 2)), 0.0
 
     def aimed(self, reaches: list) -> None:
@@ -140,7 +141,7 @@ class _Parts:
 
     def lower(self, D: np.ndarray, cap: np.ndarray, row: int, nodes) -> np.ndarray:
         """What row ``row`` of ``D`` (exact up to ``cap[row]``) proves about the distance of ``nodes``."""
-        aim = self.aim_xy[self.aim_indptr[row] : self.aim_indptr[row + 1]] if len(self.aim_indptr) else self.aim_xy
+        aim = self.aim_xy[self.aim_indptr[row] : self.aim_indptr[row + 1]]
         return capped(D[row], float(cap[row]), nodes, aim, self.pos, self.alpha)
 
     def table(self, D: np.ndarray, cap: np.ndarray) -> HeuristicTable:
