@@ -7,7 +7,7 @@ and the studies call it.
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 
 from tlplan import guard
@@ -35,7 +35,6 @@ class Planning:
     task: ProductTask
     load_s: float
     automaton_s: float
-    timings: dict = field(default_factory=dict)
 
 
 def build_specification(problem: Problem, max_states: int | None = None) -> tuple[DFA, WFSE]:

@@ -90,7 +90,6 @@ RECT = Tuple(
     what="an [r0, c0, r1, c1] rectangle of integers >= 0 with r0 <= r1 and c0 <= c1",
     check=lambda r: r[0] <= r[2] and r[1] <= r[3],
 )
-NODE_ID = OneOf(Int(), Str(), what="a node id (an integer or a string)")
 LATLON = Tuple(
     Number(min=-90, max=90),
     Number(min=-180, max=180),

@@ -32,7 +32,6 @@ class CampaignRun:
     ran: int
     skipped: int
     failed: int = 0
-    other_rows: int = 0
     output: Path | None = None
 
 
@@ -89,12 +88,10 @@ def run_campaign(
             results.close()
     by_key = {row_key(row): row for row in kept + new}
     rows = [by_key[cell.key()] for cell in campaign.cells if cell.key() in by_key]
-    ours = {cell.key() for cell in campaign.cells}
     return CampaignRun(
         rows=rows,
         ran=len(new),
         skipped=len(campaign.cells) - len(todo),
         failed=sum(row["status"] == "error" for row in rows),
-        other_rows=sum(row_key(row) not in ours for row in kept),
         output=output,
     )
