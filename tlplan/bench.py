@@ -11,6 +11,7 @@ import json
 import math
 import os
 import platform
+import resource
 import subprocess
 import sys
 import time
@@ -190,6 +191,23 @@ def synthetic_problem(workload: Workload, gr: Path, co: Path, workdir: Path, see
     return path
 
 
+#: Address space of every process a benchmark starts: the USA-sized map's generator needs
+#: about 6 GB and its solves about 4; a runaway child fails instead of taking the machine down.
+CHILD_MEMORY_CAP = 16 * 2**30
+
+
+def run_child(cmd: list[str], timeout: float, **kwargs) -> subprocess.CompletedProcess:
+    """``subprocess.run(cmd, ...)`` under :data:`CHILD_MEMORY_CAP` (or a lower cap already set) and
+    ``timeout`` seconds."""
+    soft, hard = resource.getrlimit(resource.RLIMIT_AS)
+    limit = CHILD_MEMORY_CAP if soft == resource.RLIM_INFINITY else min(soft, CHILD_MEMORY_CAP)
+
+    def cap() -> None:
+        resource.setrlimit(resource.RLIMIT_AS, (limit, hard))
+
+    return subprocess.run(cmd, timeout=timeout, preexec_fn=cap, **kwargs)
+
+
 def run_solve(
     problem: Path,
     heuristic: str,
@@ -222,7 +240,7 @@ def run_solve(
     if lam is not None:
         cmd += ["--lambda", str(lam)]
     t0 = time.perf_counter()
-    proc = subprocess.run(cmd, capture_output=True, text=True, timeout=time_limit + 600, env=env)
+    proc = run_child(cmd, time_limit + 600, capture_output=True, text=True, env=env)
     wall = time.perf_counter() - t0
     if proc.returncode not in (0, 3, 4):
         return {}, wall, proc.stderr.strip().splitlines()[-1] if proc.stderr.strip() else f"exit {proc.returncode}"
@@ -304,9 +322,9 @@ def warm_supermarket(cache_dir: Path, workdir: Path) -> float:
     """Wall time of a warm ``tlplan solve supermarket.yaml`` (JIT cache present)."""
     problem = supermarket_problem(workdir)
     cmd = [sys.executable, "-m", "tlplan.cli", "solve", str(problem), "-q", "--cache-dir", str(cache_dir)]
-    subprocess.run(cmd, capture_output=True, check=False)
+    run_child(cmd, 300, capture_output=True, check=False)
     t0 = time.perf_counter()
-    subprocess.run(cmd, capture_output=True, check=False)
+    run_child(cmd, 300, capture_output=True, check=False)
     return time.perf_counter() - t0
 
 

@@ -16,7 +16,6 @@ from __future__ import annotations
 
 import csv
 import os
-import subprocess
 import sys
 import time
 from dataclasses import dataclass, field
@@ -24,7 +23,7 @@ from pathlib import Path
 
 import yaml
 
-from tlplan.bench import WORKLOADS, _machine, run_solve, synthetic_graph, synthetic_problem
+from tlplan.bench import WORKLOADS, _machine, run_child, run_solve, synthetic_graph, synthetic_problem
 
 #: The gammas of the workloads campaign: the paper heuristic's fast range on 378k (seconds a search), so
 #: that the campaign measures how cells are run more than the searches themselves.
@@ -64,7 +63,7 @@ def time_batch(campaign: Path, workers: int, cache_dir: Path, label: str) -> Tim
     cmd += ["--workers", str(workers), "--cache-dir", str(cache_dir)]
     before = os.getloadavg()[0]
     t0 = time.perf_counter()
-    proc = subprocess.run(cmd, capture_output=True, text=True)
+    proc = run_child(cmd, 3600, capture_output=True, text=True)
     wall = time.perf_counter() - t0
     if proc.returncode not in (0, 1):
         raise RuntimeError(f"tlplan batch failed: {proc.stderr.strip()}")

@@ -21,7 +21,6 @@ against issue 15's targets, with the machine's load average at each run.
 from __future__ import annotations
 
 import os
-import subprocess
 import sys
 import time
 from dataclasses import dataclass, field
@@ -30,7 +29,7 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from tlplan.bench import PHI1, _machine, run_solve
+from tlplan.bench import PHI1, _machine, run_child, run_solve
 
 #: The local task's places lie within this distance of its start, metres.
 LOCAL_RADIUS_M = 5000.0
@@ -73,7 +72,7 @@ def scale_graph(workdir: Path, seed: int, n_nodes: int, progress) -> tuple[Path,
         progress(f"generating the {n_nodes:,}-node, {n_arcs:,}-arc graph (seed {seed}) and writing it as DIMACS")
         # In a process of its own: a child inherits its parent's peak RSS, which would be the generator's.
         args = [str(gr), str(co), str(n_nodes), str(n_arcs), str(seed)]
-        subprocess.run([sys.executable, "-m", "tlplan.bench_scale", *args], check=True)
+        run_child([sys.executable, "-m", "tlplan.bench_scale", *args], 3600, check=True)
     return gr, co
 
 
@@ -120,7 +119,7 @@ def run_scale_bench(
     gr, co = scale_graph(workdir, seed, n_nodes, progress)
     problems = scale_problems(gr, co, n_nodes, workdir, seed)
     progress("warming numba's cache (tlplan warmup)")
-    subprocess.run([sys.executable, "-m", "tlplan.cli", "warmup", "-q"], capture_output=True, check=False)
+    run_child([sys.executable, "-m", "tlplan.cli", "warmup", "-q"], 900, capture_output=True, check=False)
     cache = workdir / f"cache-{time.time_ns()}"  # empty: the first run loads from the text
 
     def measure(task: str, kind: str, cache_dir: Path, heuristic="admissible", engine="auto", env=None):

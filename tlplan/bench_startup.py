@@ -21,14 +21,13 @@ from __future__ import annotations
 import os
 import resource
 import statistics
-import subprocess
 import sys
 import tempfile
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from tlplan.bench import WORKLOADS, run_solve, supermarket_problem, synthetic_graph, synthetic_problem
+from tlplan.bench import WORKLOADS, run_child, run_solve, supermarket_problem, synthetic_graph, synthetic_problem
 
 #: Workloads whose h0 and paper searches also run with ``auto`` against the kernel (the smaller h0s).
 COMPILED_SPEED_WORKLOADS = ("phi1", "phi1-relax", "phi2-relax")
@@ -109,7 +108,7 @@ def warm_up(home: Path) -> None:
     """``tlplan warmup`` into ``home``'s cache."""
     env = {**os.environ, "XDG_CACHE_HOME": str(home)}
     env.pop("NUMBA_CACHE_DIR", None)
-    subprocess.run([sys.executable, "-m", "tlplan.cli", "warmup", "-q"], env=env, capture_output=True, check=True)
+    run_child([sys.executable, "-m", "tlplan.cli", "warmup", "-q"], 900, env=env, capture_output=True, check=True)
 
 
 def run_startup_bench(
