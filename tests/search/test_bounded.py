@@ -186,3 +186,31 @@ def test_aimed_searches_touch_less_of_the_map_for_the_same_plan(monkeypatch):
     for engine in ENGINES:
         assert close(solve(aimed_task, "admissible", engine).cost, optimal), engine
         assert close(solve(discs_task, "admissible", engine).cost, optimal), engine
+
+
+def test_an_interrupt_cancels_the_searches_instead_of_waiting_for_them():
+    import signal
+    import threading
+
+    from tlplan.search.distances import advance_all, reversed_graph
+
+    ts = grid_ts(np.zeros((1000, 1000), dtype=bool), connectivity=4)
+    reaches = [Reach(reversed_graph(ts), [corner]) for corner in (0, ts.n_nodes - 1)]
+    main = threading.get_ident()
+
+    def interrupt_once_started():
+        while not all(np.isfinite(r.dist).sum() > 10_000 for r in reaches):
+            pass
+        signal.pthread_kill(main, signal.SIGUSR1)
+
+    def raise_interrupt(signum, frame):
+        raise KeyboardInterrupt
+
+    previous = signal.signal(signal.SIGUSR1, raise_interrupt)
+    try:
+        threading.Thread(target=interrupt_once_started, daemon=True).start()
+        with pytest.raises(KeyboardInterrupt):
+            advance_all(reaches, [np.inf, np.inf])
+    finally:
+        signal.signal(signal.SIGUSR1, previous)
+    assert all(r.cancel[0] == 1 and r.size > 0 for r in reaches)  # paused part-way, not run dry

@@ -17,7 +17,7 @@ from tlplan.search.heap import pop_min, push_min
 
 
 @njit(cache=True, nogil=True)
-def advance(indptr, indices, weights, dist, key, node, size, radius, stop_indptr, stop_nodes, pos, aim, alpha):
+def advance(indptr, indices, weights, dist, key, node, size, radius, stop_indptr, stop_nodes, pos, aim, alpha, cancel):
     """Resume a paused search (heap ``key``/``node`` of ``size`` entries, distances ``dist``).
 
     Settles nodes in order of ``key = dist + potential`` while the least key is
@@ -25,11 +25,15 @@ def advance(indptr, indices, weights, dist, key, node, size, radius, stop_indptr
     group ``stop_nodes[stop_indptr[k]:stop_indptr[k + 1]]`` has a settled node.
     The potential (:func:`potential`) is 0 without ``aim`` points: Dijkstra; with
     them, A* towards the nearest of them.  A binary heap with lazy deletion (an
-    entry is stale when its key is no longer its node's).  Returns
-    ``(size, key, node)``: the heap doubles when full.
+    entry is stale when its key is no longer its node's).  It also pauses, within
+    a few thousand nodes, once another thread sets ``cancel[0]`` (an interrupted run
+    need not wait for a whole-map search).  Returns ``(size, key, node)``: the heap
+    doubles when full.
     """
     pops, every = 0, max(64, len(stop_nodes))  # checks cost O(1) a pop, overshoot is a few settled nodes
     while size > 0 and key[0] <= radius:
+        if pops & 4095 == 0 and cancel[0]:
+            break
         if len(stop_indptr) > 1 and pops % every == 0 and _groups_reached(dist, key[0], stop_indptr, stop_nodes):
             break
         pops += 1
@@ -93,5 +97,8 @@ def compile_dijkstra() -> bool:
     groups, nodes = np.zeros(2, dtype=np.int64), np.zeros(1, dtype=np.int64)
     heap = np.zeros(1), np.zeros(1, dtype=np.int64)
     pos, aim = np.zeros((1, 2)), np.zeros((0, 2))
-    advance(indptr, indices.astype(np.int32), weights, np.zeros(1), *heap, 1, np.inf, groups, nodes, pos, aim, 0.0)
+    cancel = np.zeros(1, dtype=np.int8)
+    advance(
+        indptr, indices.astype(np.int32), weights, np.zeros(1), *heap, 1, np.inf, groups, nodes, pos, aim, 0.0, cancel
+    )
     return compiled_now(advance)

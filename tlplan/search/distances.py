@@ -156,6 +156,7 @@ class Reach:
         self.aim = np.ascontiguousarray(aim if aimed else np.zeros((0, 2)), dtype=np.float64)
         self.pos = np.ascontiguousarray(pos if aimed else np.zeros((1, 2)), dtype=np.float64)
         self.alpha = float(alpha) if aimed else 0.0
+        self.cancel = np.zeros(1, dtype=np.int8)  # set from another thread: pause now (advance_all)
         self.dist = np.empty(graph.n_nodes) if dist is None else dist
         self.dist[:] = np.inf
         sources = np.unique(np.asarray(sources, dtype=np.int64))
@@ -196,6 +197,7 @@ class Reach:
             self.pos,
             self.aim,
             self.alpha,
+            self.cancel,
         )
 
 
@@ -227,19 +229,27 @@ def capped(dist: np.ndarray, frontier: float, nodes, aim: np.ndarray, pos: np.nd
 
 
 def advance_all(reaches: list[Reach], radii, stops: list | None = None) -> None:
-    """``reaches[i].advance(radii[i], stops[i])`` for every ``i`` that has work left, one per core."""
+    """``reaches[i].advance(radii[i], stops[i])`` for every ``i`` that has work left, one per core.
+
+    The searches run in worker threads, even a single one, so that the main thread
+    keeps taking signals and time limits; when one interrupts it, the searches are
+    cancelled and it goes on at once (an interrupted reach stays paused, not finished).
+    """
     stops = stops or [None] * len(reaches)
     work = [
         (r, radius, stop) for r, radius, stop in zip(reaches, radii, stops) if r.size and (stop or radius >= r.frontier)
     ]
-    if len(work) <= 1:
-        for reach, radius, stop in work:
-            reach.advance(radius, stop)
+    if not work:
         return
     from concurrent.futures import ThreadPoolExecutor
 
     with ThreadPoolExecutor(max_workers=max(1, min(len(work), os.cpu_count() or 1))) as pool:
-        list(pool.map(lambda item: item[0].advance(item[1], item[2]), work))
+        try:
+            list(pool.map(lambda item: item[0].advance(item[1], item[2]), work))
+        except BaseException:
+            for reach, _, _ in work:
+                reach.cancel[0] = 1
+            raise
 
 
 def reaches_to_sets(ts: TransitionSystem, node_sets: list, aims: list | None = None) -> tuple[np.ndarray, list[Reach]]:
