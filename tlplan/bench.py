@@ -21,6 +21,7 @@ from pathlib import Path
 import yaml
 
 from tlplan.env.cache import default_cache_dir
+from tlplan.settings import CITY_ARCS, CITY_NODES
 
 PHI1 = "F (groceries & F (fuel & F bakery))"
 PHI2 = "(F lunch & F (groceries | coffee) & F bakery) | (F fuel & F (breakfast & F bookstore))"
@@ -29,8 +30,6 @@ RELAX1 = [{"from": "fuel", "to": "rest", "cost": 5}]
 RELAX23 = [{"from": "bakery", "to": "mall", "cost": 5}, {"from": "coffee", "to": "lunch", "cost": 3}]
 #: gamma values swept to choose the paper heuristic's best and faster scale, as the paper did.
 GAMMA_SWEEP = (10, 30, 100, 300, 1000, 3000, 10000, 30000)
-#: The paper's city graph size (Table I): nodes and arcs of the synthetic stand-in.
-CITY_NODES, CITY_ARCS = 378_040, 1_131_664
 #: The city tasks run on this extract (relative to the current folder: the project's root).
 CITY_OSM_FILE = Path("../shared/data/osm/liechtenstein.osm.pbf")
 #: Where the city tasks' propositions hold, as OSM tag queries, and where the robot starts (Vaduz).
@@ -157,9 +156,9 @@ class Run:
 def synthetic_graph(workdir: Path, seed: int, n_nodes: int = CITY_NODES) -> tuple[Path, Path]:
     """The DIMACS stand-in for the paper's city graph (its arc/node ratio kept), generated once."""
     from tlplan.env.dimacs import write_dimacs
-    from tlplan.env.synthetic import road_network
+    from tlplan.env.synthetic import arcs_in_ratio, road_network
 
-    n_arcs = CITY_ARCS if n_nodes == CITY_NODES else round(n_nodes * CITY_ARCS / CITY_NODES)
+    n_arcs = arcs_in_ratio(n_nodes, CITY_NODES, CITY_ARCS)
     gr, co = workdir / f"city-{n_nodes}-{seed}.gr", workdir / f"city-{n_nodes}-{seed}.co"
     if not (gr.exists() and co.exists()):
         write_dimacs(

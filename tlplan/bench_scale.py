@@ -30,6 +30,7 @@ import numpy as np
 import yaml
 
 from tlplan.bench import PHI1, _machine, run_child, run_solve
+from tlplan.settings import USA_ARCS, USA_NODES
 
 #: The local task's places lie within this distance of its start, metres.
 LOCAL_RADIUS_M = 5000.0
@@ -64,9 +65,9 @@ class ScaleRun:
 
 def scale_graph(workdir: Path, seed: int, n_nodes: int, progress) -> tuple[Path, Path]:
     """The USA-sized DIMACS files (arcs in the USA graph's ratio), generated once per seed and size."""
-    from tlplan.env.synthetic import USA_ARCS, USA_NODES
+    from tlplan.env.synthetic import arcs_in_ratio
 
-    n_arcs = USA_ARCS if n_nodes == USA_NODES else round(n_nodes * USA_ARCS / USA_NODES)
+    n_arcs = arcs_in_ratio(n_nodes, USA_NODES, USA_ARCS)
     gr, co = workdir / f"usa-{n_nodes}-{seed}.gr", workdir / f"usa-{n_nodes}-{seed}.co"
     if not (gr.exists() and co.exists()):
         progress(f"generating the {n_nodes:,}-node, {n_arcs:,}-arc graph (seed {seed}) and writing it as DIMACS")
@@ -112,8 +113,6 @@ def run_scale_bench(
     output: Path | None, workdir: Path, seed: int, n_nodes: int, runs: int, time_limit: float, progress=print
 ) -> str:
     """Run the scale benchmark; return (and write) its Markdown report."""
-    from tlplan.env.synthetic import USA_NODES
-
     workdir = Path(workdir)
     workdir.mkdir(parents=True, exist_ok=True)
     gr, co = scale_graph(workdir, seed, n_nodes, progress)

@@ -20,6 +20,7 @@ import click
 from tlplan import guard
 from tlplan.errors import LimitError, TlplanError
 from tlplan.settings import (
+    CITY_NODES,
     DEFAULT_ENGINE,
     DEFAULT_GAMMA,
     DEFAULT_LAMBDA,
@@ -28,6 +29,7 @@ from tlplan.settings import (
     EXIT_INTERRUPT,
     EXIT_LIMIT,
     HEURISTICS,
+    USA_NODES,
 )
 
 
@@ -373,7 +375,7 @@ def warmup(check, quiet):
 @click.option(
     "--nodes",
     type=click.IntRange(min=100),
-    default=378_040,
+    default=CITY_NODES,
     show_default=True,
     help="Size of the synthetic graph (arcs scale with it); smaller for a quick look.",
 )
@@ -401,7 +403,7 @@ def warmup(check, quiet):
 @click.option(
     "--scale-nodes",
     type=click.IntRange(min=10_000),
-    default=23_947_347,
+    default=USA_NODES,
     show_default=True,
     help="With --scale: nodes of the generated map (arcs in the USA graph's ratio).",
 )

@@ -100,3 +100,10 @@ def resolve_search(
 def _first(*values: float | None, default: float) -> float:
     """The first value given (not None), as a float; else ``default``."""
     return float(next((v for v in values if v is not None), default))
+
+
+#: Synthetic road networks of ``tlplan bench`` (:func:`tlplan.env.synthetic.road_network`), nodes and arcs:
+#: the paper's city graph (Table I, the DIMACS NYC release) and the DIMACS USA road network
+#: (9th challenge, ``USA-road-d.USA``; ``bench --scale``).
+CITY_NODES, CITY_ARCS = 378_040, 1_131_664
+USA_NODES, USA_ARCS = 23_947_347, 58_333_344

@@ -15,6 +15,7 @@ from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import minimum_spanning_tree
 
 from tlplan.env.ts import TransitionSystem, csr_from_arcs
+from tlplan.settings import CITY_ARCS, CITY_NODES
 
 #: Block length of the lattice, in metres.
 SPACING = 100.0
@@ -22,7 +23,7 @@ SPACING = 100.0
 ONE_WAY_SHARE = 0.1
 
 
-def road_network(n_nodes: int = 378_040, n_arcs: int = 1_131_664, seed: int = 0) -> TransitionSystem:
+def road_network(n_nodes: int = CITY_NODES, n_arcs: int = CITY_ARCS, seed: int = 0) -> TransitionSystem:
     """A strongly connected, jittered-lattice street graph with exactly ``n_nodes`` and ``n_arcs``.
 
     Nodes fill a near-square lattice row by row (the last row may be partial),
@@ -107,8 +108,9 @@ def _jittered_positions(n: int, cols: int, rng: np.random.Generator) -> np.ndarr
     return np.round(grid + rng.uniform(-0.3, 0.3, size=(n, 2)) * SPACING)
 
 
-#: The DIMACS USA road network (9th challenge, ``USA-road-d.USA``): nodes and arcs.
-USA_NODES, USA_ARCS = 23_947_347, 58_333_344
+def arcs_in_ratio(n_nodes: int, nodes: int, arcs: int) -> int:
+    """Arcs for an ``n_nodes`` graph in the ratio of a ``nodes``-node, ``arcs``-arc one (exactly ``arcs`` at that size)."""
+    return arcs if n_nodes == nodes else round(n_nodes * arcs / nodes)
 
 
 def lattice_neighbourhood(n_nodes: int, centre: int, radius_m: float) -> np.ndarray:
